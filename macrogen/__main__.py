@@ -1,0 +1,5 @@
+import sys
+
+from macrogen.cli import main
+
+sys.exit(main())

@@ -1,0 +1,543 @@
+"""The data model in the middle of macrogen: terms, literals, rules, action schemas, domains.
+
+Plain frozen dataclasses with no clingo objects inside, so that every stage (composition above
+all) can be tested without a solver. Printing any of them gives clingo syntax:
+
+>>> str(Atom("free", (Var("G1"),)))
+'free(G1)'
+>>> str(Lit(Atom("in_hand", (Var("L"), Var("T"))), NOT))
+'not in_hand(L,T)'
+
+Schema-level literals (``ActionSchema.pre``, ``add``...) carry no time argument; rule-level
+objects (:class:`Rule`) keep the time term where the encoding wrote it, because the emitter
+writes them back out.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass, field
+from typing import Union
+
+from macrogen.errors import SourceLocation
+
+__all__ = [
+    "NOT",
+    "NOTNOT",
+    "POS",
+    "ActionSchema",
+    "Agg",
+    "AggElem",
+    "Atom",
+    "BinOp",
+    "BodyLit",
+    "Choice",
+    "Cmp",
+    "CondLit",
+    "Domain",
+    "Effect",
+    "Fn",
+    "Interval",
+    "Lit",
+    "LocalConstraint",
+    "MacroSchema",
+    "Num",
+    "Rule",
+    "Signature",
+    "Step",
+    "Str",
+    "Sym",
+    "Term",
+    "UnOp",
+    "Var",
+    "WILD",
+    "map_terms",
+    "term_vars",
+]
+
+# ---------------------------------------------------------------------------------------------
+# Terms
+
+
+@dataclass(frozen=True, order=True)
+class Var:
+    """A variable; the name ``_`` is clingo's anonymous variable (a wildcard)."""
+
+    name: str
+
+    def __str__(self) -> str:
+        return self.name
+
+    @property
+    def is_wild(self) -> bool:
+        return self.name == "_"
+
+
+WILD = Var("_")
+
+
+@dataclass(frozen=True, order=True)
+class Num:
+    value: int
+
+    def __str__(self) -> str:
+        return str(self.value)
+
+
+@dataclass(frozen=True, order=True)
+class Sym:
+    """A symbolic constant (``a``, ``left``) or a ``#const`` name such as ``timemax``."""
+
+    name: str
+
+    def __str__(self) -> str:
+        return self.name
+
+
+@dataclass(frozen=True, order=True)
+class Str:
+    value: str
+
+    def __str__(self) -> str:
+        escaped = self.value.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n")
+        return f'"{escaped}"'
+
+
+@dataclass(frozen=True, order=True)
+class Fn:
+    """A function term ``f(t1,..,tn)``; the empty name is a tuple ``(t1,..,tn)``."""
+
+    name: str
+    args: tuple[Term, ...]
+
+    def __str__(self) -> str:
+        inner = ",".join(str(a) for a in self.args)
+        if self.name == "":
+            return f"({inner},)" if len(self.args) == 1 else f"({inner})"
+        return f"{self.name}({inner})" if self.args else self.name
+
+
+# Binding strength of clingo's binary operators (higher binds tighter).
+_PRECEDENCE = {"?": 1, "^": 2, "&": 3, "+": 4, "-": 4, "*": 5, "/": 5, "\\": 5, "**": 6}
+
+
+@dataclass(frozen=True, order=True)
+class BinOp:
+    op: str
+    left: Term
+    right: Term
+
+    def __str__(self) -> str:
+        mine = _PRECEDENCE[self.op]
+
+        def side(t: Term, right: bool) -> str:
+            text = str(t)
+            if isinstance(t, BinOp):
+                theirs = _PRECEDENCE[t.op]
+                # ** is right-associative, everything else left-associative
+                weaker = theirs < mine or (
+                    theirs == mine and (right if self.op != "**" else not right)
+                )
+                if weaker:
+                    return f"({text})"
+            return text
+
+        return f"{side(self.left, False)}{self.op}{side(self.right, True)}"
+
+
+@dataclass(frozen=True, order=True)
+class UnOp:
+    """Unary minus ``-t``, bitwise negation ``~t`` or absolute value ``|t|``."""
+
+    op: str
+    arg: Term
+
+    def __str__(self) -> str:
+        if self.op == "|":
+            return f"|{self.arg}|"
+        text = str(self.arg)
+        if isinstance(self.arg, BinOp):
+            text = f"({text})"
+        return f"{self.op}{text}"
+
+
+@dataclass(frozen=True, order=True)
+class Interval:
+    lo: Term
+    hi: Term
+
+    def __str__(self) -> str:
+        return f"{self.lo}..{self.hi}"
+
+
+Term = Union[Var, Num, Sym, Str, Fn, BinOp, UnOp, Interval]  # noqa: UP007
+
+
+def term_vars(term: Term) -> Iterator[str]:
+    """Names of the variables of ``term`` (wildcards excluded), in order of occurrence."""
+    if isinstance(term, Var):
+        if not term.is_wild:
+            yield term.name
+    elif isinstance(term, Fn):
+        for a in term.args:
+            yield from term_vars(a)
+    elif isinstance(term, BinOp):
+        yield from term_vars(term.left)
+        yield from term_vars(term.right)
+    elif isinstance(term, UnOp):
+        yield from term_vars(term.arg)
+    elif isinstance(term, Interval):
+        yield from term_vars(term.lo)
+        yield from term_vars(term.hi)
+
+
+def map_terms(term: Term, fn: Callable[[Term], Term | None]) -> Term:
+    """Rebuild ``term`` bottom-up; ``fn`` may replace a node (return ``None`` to keep it)."""
+    if isinstance(term, Fn):
+        term = Fn(term.name, tuple(map_terms(a, fn) for a in term.args))
+    elif isinstance(term, BinOp):
+        term = BinOp(term.op, map_terms(term.left, fn), map_terms(term.right, fn))
+    elif isinstance(term, UnOp):
+        term = UnOp(term.op, map_terms(term.arg, fn))
+    elif isinstance(term, Interval):
+        term = Interval(map_terms(term.lo, fn), map_terms(term.hi, fn))
+    replaced = fn(term)
+    return term if replaced is None else replaced
+
+
+# ---------------------------------------------------------------------------------------------
+# Atoms and literals
+
+POS, NOT, NOTNOT = 0, 1, 2
+_SIGN_TEXT = {POS: "", NOT: "not ", NOTNOT: "not not "}
+
+
+@dataclass(frozen=True, order=True)
+class Signature:
+    name: str
+    arity: int
+    negated: bool = False
+
+    def __str__(self) -> str:
+        return f"{'-' if self.negated else ''}{self.name}/{self.arity}"
+
+
+@dataclass(frozen=True, order=True)
+class Atom:
+    """``pred(args)``, or ``-pred(args)`` when ``neg`` (clingo's strong negation)."""
+
+    pred: str
+    args: tuple[Term, ...] = ()
+    neg: bool = False
+
+    def __str__(self) -> str:
+        head = f"-{self.pred}" if self.neg else self.pred
+        if not self.args:
+            return head
+        return f"{head}({','.join(str(a) for a in self.args)})"
+
+    @property
+    def signature(self) -> Signature:
+        return Signature(self.pred, len(self.args), self.neg)
+
+    def vars(self) -> Iterator[str]:
+        for a in self.args:
+            yield from term_vars(a)
+
+    def with_args(self, args: Iterable[Term]) -> Atom:
+        return Atom(self.pred, tuple(args), self.neg)
+
+
+@dataclass(frozen=True, order=True)
+class Lit:
+    atom: Atom
+    sign: int = POS
+
+    def __str__(self) -> str:
+        return f"{_SIGN_TEXT[self.sign]}{self.atom}"
+
+    def vars(self) -> Iterator[str]:
+        return self.atom.vars()
+
+
+_NEGATED_OP = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "=": "!=", "!=": "="}
+
+
+@dataclass(frozen=True, order=True)
+class Cmp:
+    """A comparison ``left op right`` (op one of ``< <= > >= = !=``)."""
+
+    op: str
+    left: Term
+    right: Term
+
+    def __str__(self) -> str:
+        return f"{self.left} {self.op} {self.right}"
+
+    def negated(self) -> Cmp:
+        return Cmp(_NEGATED_OP[self.op], self.left, self.right)
+
+    def vars(self) -> Iterator[str]:
+        yield from term_vars(self.left)
+        yield from term_vars(self.right)
+
+
+@dataclass(frozen=True, order=True)
+class CondLit:
+    """A conditional literal ``lit : cond1, cond2`` (in choice heads and set aggregates)."""
+
+    lit: Lit
+    condition: tuple[Lit | Cmp, ...] = ()
+
+    def __str__(self) -> str:
+        if not self.condition:
+            return str(self.lit)
+        return f"{self.lit} : {', '.join(str(c) for c in self.condition)}"
+
+    def vars(self) -> Iterator[str]:
+        yield from self.lit.vars()
+        for c in self.condition:
+            yield from c.vars()
+
+
+@dataclass(frozen=True, order=True)
+class AggElem:
+    """An element ``t1,..,tn : cond`` of a ``#count``/``#sum``/... aggregate."""
+
+    terms: tuple[Term, ...]
+    condition: tuple[Lit | Cmp, ...] = ()
+
+    def __str__(self) -> str:
+        head = ",".join(str(t) for t in self.terms)
+        if not self.condition:
+            return head
+        return f"{head} : {', '.join(str(c) for c in self.condition)}"
+
+    def vars(self) -> Iterator[str]:
+        for t in self.terms:
+            yield from term_vars(t)
+        for c in self.condition:
+            yield from c.vars()
+
+
+@dataclass(frozen=True, order=True)
+class Agg:
+    """A body aggregate. ``function`` is ``#count``, ``#sum``, ... or ``""`` for a set
+    aggregate ``{ l1; l2 }`` whose elements are :class:`CondLit`. Guards read
+    ``left lop AGG rop right``."""
+
+    function: str
+    elements: tuple[AggElem | CondLit, ...]
+    left: tuple[Term, str] | None = None
+    right: tuple[str, Term] | None = None
+    sign: int = POS
+
+    def __str__(self) -> str:
+        sep = "; "
+        body = f"{{ {sep.join(str(e) for e in self.elements)} }}"
+        if self.function:
+            body = f"{self.function}{body}"
+        if self.left is not None:
+            body = f"{self.left[0]} {self.left[1]} {body}"
+        if self.right is not None:
+            body = f"{body} {self.right[0]} {self.right[1]}"
+        return f"{_SIGN_TEXT[self.sign]}{body}"
+
+    def vars(self) -> Iterator[str]:
+        """Global variables only: those in the guards (element variables are local)."""
+        if self.left is not None:
+            yield from term_vars(self.left[0])
+        if self.right is not None:
+            yield from term_vars(self.right[1])
+
+    def all_vars(self) -> Iterator[str]:
+        yield from self.vars()
+        for e in self.elements:
+            yield from e.vars()
+
+
+BodyLit = Union[Lit, Cmp, Agg, CondLit]  # noqa: UP007
+
+
+@dataclass(frozen=True, order=True)
+class Choice:
+    """A choice head ``lo { e1; e2 } hi`` (bounds optional)."""
+
+    elements: tuple[CondLit, ...]
+    lower: Term | None = None
+    upper: Term | None = None
+
+    def __str__(self) -> str:
+        text = f"{{ {'; '.join(str(e) for e in self.elements)} }}"
+        if self.lower is not None:
+            text = f"{self.lower} {text}"
+        if self.upper is not None:
+            text = f"{text} {self.upper}"
+        return text
+
+
+@dataclass(frozen=True)
+class Rule:
+    """``head :- body.``; ``head`` is ``None`` for an integrity constraint."""
+
+    head: Atom | Choice | None
+    body: tuple[BodyLit, ...] = ()
+    location: SourceLocation | None = field(default=None, compare=False)
+
+    def __str__(self) -> str:
+        head = "" if self.head is None else str(self.head)
+        if not self.body:
+            return f"{head}." if head else ":- #true."
+        body = ", ".join(str(b) for b in self.body)
+        return f"{head} :- {body}." if head else f":- {body}."
+
+
+# ---------------------------------------------------------------------------------------------
+# Action schemas
+
+
+@dataclass(frozen=True)
+class Effect:
+    """An add or delete effect: ``atom`` (no time argument) under ``condition``.
+
+    ``condition`` holds what the effect's rule reads besides the action atom: static atoms and
+    comparisons only for a plain effect, fluent literals too for a conditional one. Variables of
+    ``atom`` that are not action parameters are local to the effect; a wildcard ``_`` in a delete
+    stands for every value (a quantified delete such as ``in_centre(_)``).
+    """
+
+    atom: Atom
+    condition: tuple[BodyLit, ...] = ()
+    location: SourceLocation | None = field(default=None, compare=False)
+
+    def __str__(self) -> str:
+        if not self.condition:
+            return str(self.atom)
+        return f"{self.atom} if {', '.join(str(c) for c in self.condition)}"
+
+
+@dataclass(frozen=True)
+class LocalConstraint:
+    """An integrity constraint on one action (``:- a(..), not ok(..)``) and its helper rules.
+
+    ``body`` is the constraint without the action atom; ``helpers`` are the rules of the
+    auxiliaries it reads (time arguments and the action atom kept, as written).
+    """
+
+    body: tuple[BodyLit, ...]
+    helpers: tuple[Rule, ...] = ()
+    location: SourceLocation | None = field(default=None, compare=False)
+
+    def __str__(self) -> str:
+        return f":- {', '.join(str(b) for b in self.body)}"
+
+
+@dataclass(frozen=True)
+class ActionSchema:
+    """One action of an encoding, as the parser read it.
+
+    ``params`` are the variable names of the choice head, time excluded; ``static`` the
+    static atoms and comparisons of the choice rule; ``pre``/``pre_neg`` the fluent atoms it
+    needs true/false at its step; ``add``/``delete`` its unconditional (or statically
+    conditioned) effects; ``conditional`` the add effects whose condition reads the state.
+    """
+
+    name: str
+    params: tuple[str, ...]
+    static: tuple[BodyLit, ...] = ()
+    pre: tuple[Atom, ...] = ()
+    pre_neg: tuple[Atom, ...] = ()
+    add: tuple[Effect, ...] = ()
+    delete: tuple[Effect, ...] = ()
+    conditional: tuple[Effect, ...] = ()
+    constraints: tuple[LocalConstraint, ...] = ()
+    location: SourceLocation | None = field(default=None, compare=False)
+
+    @property
+    def arity(self) -> int:
+        return len(self.params)
+
+    @property
+    def signature(self) -> Signature:
+        return Signature(self.name, len(self.params))
+
+    def __str__(self) -> str:
+        return f"{self.name}({','.join(self.params)})"
+
+
+@dataclass(frozen=True)
+class Step:
+    """One step of a macro: an action with its arguments written in the macro's variables."""
+
+    action: str
+    args: tuple[Term, ...]
+
+    def __str__(self) -> str:
+        return f"{self.action}({','.join(str(a) for a in self.args)})"
+
+
+@dataclass(frozen=True)
+class MacroSchema:
+    """A composed macro: an action schema plus where it came from.
+
+    ``schema`` is the macro as one action (its params are the macro's head variables);
+    ``steps`` give, for each simple action of the sequence, its arguments in terms of the
+    macro's variables (projected variables included, see ``projected``), which is how a macro
+    step in a plan expands into simple steps.
+    """
+
+    schema: ActionSchema
+    steps: tuple[Step, ...]
+    projected: tuple[str, ...] = ()
+    equalities: tuple[Cmp, ...] = ()
+    notes: tuple[str, ...] = ()
+
+    @property
+    def name(self) -> str:
+        return self.schema.name
+
+    def spec_text(self) -> str:
+        """The macro in the macro language, bindings explicit (used in emitted comments)."""
+        head = f"{self.name}({','.join(self.schema.params)})" if self.schema.params else self.name
+        return f"macro {head} = {' ; '.join(str(s) for s in self.steps)}."
+
+
+# ---------------------------------------------------------------------------------------------
+# The domain
+
+
+@dataclass(frozen=True)
+class Domain:
+    """What the parser extracted from an encoding.
+
+    ``horizon`` is the name of the constant bounding time (``timemax``), or ``None`` for a
+    multi-shot program; ``statements`` is every statement of the program in order, with its
+    role, its source text and (for the roles the later stages rewrite) its structured rule.
+    """
+
+    files: tuple[str, ...]
+    actions: tuple[ActionSchema, ...]
+    fluents: tuple[Signature, ...]
+    statics: tuple[Signature, ...]
+    auxiliaries: tuple[Signature, ...]
+    horizon: str | None
+    statements: tuple[Statement, ...] = ()
+    time_var: str = "T"
+
+    def action(self, name: str) -> ActionSchema | None:
+        for a in self.actions:
+            if a.name == name:
+                return a
+        return None
+
+
+@dataclass(frozen=True)
+class Statement:
+    """A statement of the encoding: its role for the parser and its text as written."""
+
+    role: str
+    text: str
+    location: SourceLocation
+    rule: Rule | None = None
+    actions: tuple[str, ...] = ()
+    fluent: Signature | None = None
