@@ -45,6 +45,5 @@ def write_atomic(path: str | os.PathLike[str], text: str) -> None:
         raise
 
 
-
 def _loc(p: Path) -> SourceLocation:
     return SourceLocation(str(p))

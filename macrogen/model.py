@@ -25,6 +25,7 @@ __all__ = [
     "NOT",
     "NOTNOT",
     "POS",
+    "WILD",
     "ActionSchema",
     "Agg",
     "AggElem",
@@ -50,7 +51,6 @@ __all__ = [
     "Term",
     "UnOp",
     "Var",
-    "WILD",
     "map_terms",
     "term_vars",
 ]

@@ -8,8 +8,10 @@
 
 % ---- static relations ---------------------------------------------------------------------
 
-% The fixed base element, linked to link 1.
-isLinked(0,1).
+% J1 turns about its joint with J2: the links of the chain, and the fixed base element 0
+% before link 1 (isLinked/2 itself comes from the instance only).
+linked(J2,J1) :- isLinked(J2,J1).
+linked(0,1) :- joint(1).
 
 % A one step from Ai, in either direction, across 360/0 as well.
 next_angle(A,Ai) :- angles(A), angles(Ai), (A - Ai + 360) \ 360 = granularity.
@@ -17,7 +19,7 @@ next_angle(A,Ai) :- angles(A), angles(Ai), (Ai - A + 360) \ 360 = granularity.
 
 % ---- the action ---------------------------------------------------------------------------
 
-{ changeAngleF(J1,J2,A,Ai,T) } :- isLinked(J2,J1), next_angle(A,Ai), time(T), T < timemax,
+{ changeAngleF(J1,J2,A,Ai,T) } :- linked(J2,J1), next_angle(A,Ai), time(T), T < timemax,
     hasAngle(J1,Ai,T).
 
 % ---- effects ------------------------------------------------------------------------------

@@ -1,0 +1,405 @@
+"""The clingo edge of the reader: clingo's own parser, and its AST turned into model objects.
+
+clingo's parser is the grammar of record; this module calls it, turns its errors into
+:class:`~macrogen.errors.EncodingSyntaxError` with clingo's location, and converts the parts of
+its AST that action encodings use into the plain objects of :mod:`macrogen.model`. Anything it
+cannot represent (theory atoms, disjunctive heads, pools) is kept as source text with the
+``raw`` flag so that later stages copy it unchanged and never misread it.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+import clingo
+import clingo.ast as A
+
+from macrogen.errors import EncodingSyntaxError, SourceLocation
+from macrogen.fileio import read_text
+from macrogen.model import (
+    NOT,
+    NOTNOT,
+    POS,
+    Agg,
+    AggElem,
+    Atom,
+    BinOp,
+    BodyLit,
+    Choice,
+    Cmp,
+    CondLit,
+    Fn,
+    Interval,
+    Lit,
+    Num,
+    Rule,
+    Str,
+    Sym,
+    Term,
+    UnOp,
+    Var,
+)
+
+__all__ = [
+    "Directive",
+    "Parsed",
+    "SourceStatement",
+    "Unsupported",
+    "location_of",
+    "parse_program",
+    "parse_sources",
+]
+
+_CMP = {
+    A.ComparisonOperator.Equal: "=",
+    A.ComparisonOperator.NotEqual: "!=",
+    A.ComparisonOperator.LessThan: "<",
+    A.ComparisonOperator.LessEqual: "<=",
+    A.ComparisonOperator.GreaterThan: ">",
+    A.ComparisonOperator.GreaterEqual: ">=",
+}
+_BIN = {
+    A.BinaryOperator.Plus: "+",
+    A.BinaryOperator.Minus: "-",
+    A.BinaryOperator.Multiplication: "*",
+    A.BinaryOperator.Division: "/",
+    A.BinaryOperator.Modulo: "\\",
+    A.BinaryOperator.Power: "**",
+    A.BinaryOperator.And: "&",
+    A.BinaryOperator.Or: "?",
+    A.BinaryOperator.XOr: "^",
+}
+_UN = {A.UnaryOperator.Minus: "-", A.UnaryOperator.Negation: "~", A.UnaryOperator.Absolute: "|"}
+_AGG = {
+    A.AggregateFunction.Count: "#count",
+    A.AggregateFunction.Sum: "#sum",
+    A.AggregateFunction.SumPlus: "#sum+",
+    A.AggregateFunction.Min: "#min",
+    A.AggregateFunction.Max: "#max",
+}
+_SIGN = {A.Sign.NoSign: POS, A.Sign.Negation: NOT, A.Sign.DoubleNegation: NOTNOT}
+
+# A comment directive: %@action name/arity (also %@fluent, %@static; %@macro holds a spec).
+_DIRECTIVE = re.compile(r"^[ \t]*%@(?P<kind>[a-z_]+)[ \t]+(?P<body>.*?)[ \t]*$", re.MULTILINE)
+
+
+class Unsupported(Exception):
+    """A construct the model does not represent; the statement is then kept as raw text."""
+
+
+def location_of(loc: A.Location) -> SourceLocation:
+    return SourceLocation(loc.begin.filename, loc.begin.line, loc.begin.column)
+
+
+@dataclass(frozen=True)
+class Directive:
+    """A ``%@kind body`` comment directive."""
+
+    kind: str
+    body: str
+    location: SourceLocation
+
+
+@dataclass
+class SourceStatement:
+    """One statement as clingo parsed it, with its text and (when representable) its rule."""
+
+    kind: str  # rule, const, show, program, external, defined, other
+    text: str
+    location: SourceLocation
+    program: tuple[str, tuple[str, ...]]  # the #program part it belongs to
+    rule: Rule | None = None
+    raw: bool = False  # kept as text only: a construct the model does not represent
+    name: str = ""  # for #const: the constant; for #program: the part's name
+    value: Term | None = None  # for #const: its value
+    params: tuple[str, ...] = ()  # for #program: its parameters
+    external: Atom | None = None  # for #external
+
+
+@dataclass
+class Parsed:
+    """A parsed program: statements in order, directives, and the files' texts."""
+
+    statements: list[SourceStatement] = field(default_factory=list)
+    directives: list[Directive] = field(default_factory=list)
+    texts: dict[str, str] = field(default_factory=dict)
+
+
+def parse_sources(sources: Sequence[tuple[str, str]]) -> Parsed:
+    """Parse ``(name, text)`` pairs with clingo's parser, in order."""
+    parsed = Parsed()
+    for name, text in sources:
+        parsed.texts[name] = text
+        _parse_one(name, text, parsed)
+    return parsed
+
+
+def parse_program(paths: Iterable[str]) -> Parsed:
+    """Read and parse files (raising :class:`~macrogen.errors.InputError` when unreadable)."""
+    return parse_sources([(str(p), read_text(p, "encoding")) for p in paths])
+
+
+def _parse_one(name: str, text: str, parsed: Parsed) -> None:
+    messages: list[str] = []
+    lines = text.splitlines(keepends=True)
+    program: list[tuple[str, tuple[str, ...]]] = [("base", ())]
+
+    def on_statement(stm: A.AST) -> None:
+        if stm.ast_type == A.ASTType.Comment:
+            return
+        parsed.statements.append(_statement(stm, lines, program))
+
+    try:
+        A.parse_string(
+            text,
+            on_statement,
+            logger=lambda _code, msg: messages.append(msg),
+            message_limit=1,
+        )
+    except RuntimeError:
+        raise _syntax_error(name, messages) from None
+    for m in _DIRECTIVE.finditer(text):
+        line = text.count("\n", 0, m.start()) + 1
+        column = m.start("kind") - text.rfind("\n", 0, m.start()) - 1
+        parsed.directives.append(
+            Directive(m.group("kind"), m.group("body"), SourceLocation(name, line, column))
+        )
+    # clingo names the file "<string>"; put the real name in every location.
+    for stm in parsed.statements:
+        if stm.location.file == "<string>":
+            stm.location = SourceLocation(name, stm.location.line, stm.location.column)
+            if stm.rule is not None:
+                stm.rule = Rule(stm.rule.head, stm.rule.body, stm.location)
+
+
+_CLINGO_MSG = re.compile(r"^<string>:(\d+):(\d+)(?:-\d+(?::\d+)?)?:\s*(?:error:\s*)?(.*)$", re.S)
+
+
+def _syntax_error(name: str, messages: list[str]) -> EncodingSyntaxError:
+    first = messages[0].strip() if messages else "syntax error"
+    m = _CLINGO_MSG.match(first)
+    if m:
+        detail = m.group(3).splitlines()[0].strip()
+        return EncodingSyntaxError(detail, SourceLocation(name, int(m.group(1)), int(m.group(2))))
+    return EncodingSyntaxError(first.splitlines()[0], SourceLocation(name))
+
+
+def _slice(lines: list[str], loc: A.Location) -> str:
+    b, e = loc.begin, loc.end
+    if b.line == e.line:
+        return lines[b.line - 1][b.column - 1 : e.column - 1]
+    parts = [lines[b.line - 1][b.column - 1 :]]
+    parts.extend(lines[b.line : e.line - 1])
+    parts.append(lines[e.line - 1][: e.column - 1])
+    return "".join(parts)
+
+
+def _statement(
+    stm: A.AST, lines: list[str], program: list[tuple[str, tuple[str, ...]]]
+) -> SourceStatement:
+    loc = location_of(stm.location)
+    text = _slice(lines, stm.location) if stm.location.begin.line > 0 else str(stm)
+    t = stm.ast_type
+    if t == A.ASTType.Program:
+        params = tuple(p.name for p in stm.parameters)
+        program[0] = (stm.name, params)
+        return SourceStatement("program", text, loc, program[0], name=stm.name, params=params)
+    part = program[0]
+    if t == A.ASTType.Rule:
+        try:
+            return SourceStatement("rule", text, loc, part, rule=rule_from_ast(stm, loc))
+        except Unsupported:
+            return SourceStatement("rule", text, loc, part, raw=True)
+    if t == A.ASTType.Definition:
+        try:
+            value = term_from_ast(stm.value)
+        except Unsupported:
+            value = None
+        return SourceStatement("const", text, loc, part, name=stm.name, value=value)
+    if t in (A.ASTType.ShowSignature, A.ASTType.ShowTerm):
+        return SourceStatement("show", text, loc, part)
+    if t == A.ASTType.External:
+        try:
+            atom = _atom(stm.atom.symbol)
+        except Unsupported:
+            atom = None
+        return SourceStatement("external", text, loc, part, external=atom)
+    if t == A.ASTType.Defined:
+        return SourceStatement("defined", text, loc, part)
+    return SourceStatement("other", text, loc, part, raw=True)
+
+
+# ---------------------------------------------------------------------------------------------
+# AST -> model
+
+
+def term_from_ast(node: A.AST) -> Term:
+    t = node.ast_type
+    if t == A.ASTType.Variable:
+        return Var(node.name)
+    if t == A.ASTType.SymbolicTerm:
+        return _symbol(node.symbol)
+    if t == A.ASTType.Function:
+        if node.external:
+            raise Unsupported("external function")
+        return Fn(node.name, tuple(term_from_ast(a) for a in node.arguments))
+    if t == A.ASTType.BinaryOperation:
+        return BinOp(_BIN[node.operator_type], term_from_ast(node.left), term_from_ast(node.right))
+    if t == A.ASTType.UnaryOperation:
+        arg = term_from_ast(node.argument)
+        op = _UN[node.operator_type]
+        if op == "-" and isinstance(arg, Num):
+            return Num(-arg.value)
+        return UnOp(op, arg)
+    if t == A.ASTType.Interval:
+        return Interval(term_from_ast(node.left), term_from_ast(node.right))
+    raise Unsupported(str(t))
+
+
+def _symbol(sym: clingo.Symbol) -> Term:
+    if sym.type == clingo.SymbolType.Number:
+        return Num(sym.number)
+    if sym.type == clingo.SymbolType.String:
+        return Str(sym.string)
+    if sym.type == clingo.SymbolType.Function:
+        if sym.negative:
+            raise Unsupported("negative symbol")
+        if not sym.arguments:
+            return Sym(sym.name)
+        return Fn(sym.name, tuple(_symbol(a) for a in sym.arguments))
+    raise Unsupported(f"symbol {sym}")  # #inf / #sup
+
+
+def _atom(node: A.AST) -> Atom:
+    """A symbolic atom's term: ``p(..)``, ``-p(..)`` or a constant ``p``."""
+    neg = False
+    if node.ast_type == A.ASTType.UnaryOperation and node.operator_type == A.UnaryOperator.Minus:
+        neg, node = True, node.argument
+    if node.ast_type == A.ASTType.Function and not node.external:
+        return Atom(node.name, tuple(term_from_ast(a) for a in node.arguments), neg)
+    if node.ast_type == A.ASTType.SymbolicTerm:
+        sym = node.symbol
+        if sym.type == clingo.SymbolType.Function:
+            args = tuple(_symbol(a) for a in sym.arguments)
+            return Atom(sym.name, args, neg or sym.negative)
+    raise Unsupported(f"atom {node}")
+
+
+def _literal(node: A.AST) -> Lit | Cmp:
+    sign = _SIGN[node.sign]
+    atom = node.atom
+    if atom.ast_type == A.ASTType.SymbolicAtom:
+        return Lit(_atom(atom.symbol), sign)
+    if atom.ast_type == A.ASTType.Comparison:
+        if len(atom.guards) != 1:
+            raise Unsupported("chained comparison")
+        guard = atom.guards[0]
+        cmp = Cmp(_CMP[guard.comparison], term_from_ast(atom.term), term_from_ast(guard.term))
+        if sign == NOT:
+            return cmp.negated()
+        if sign == NOTNOT:
+            return cmp
+        return cmp
+    raise Unsupported(str(atom.ast_type))
+
+
+def _condition(nodes: Iterable[A.AST]) -> tuple[Lit | Cmp, ...]:
+    return tuple(_literal(n) for n in nodes)
+
+
+def _guard_left(g: A.AST | None) -> tuple[Term, str] | None:
+    if g is None:
+        return None
+    # clingo stores a left guard "t op AGG" with op as written between t and the aggregate
+    return (term_from_ast(g.term), _CMP[g.comparison])
+
+
+def _guard_right(g: A.AST | None) -> tuple[str, Term] | None:
+    if g is None:
+        return None
+    return (_CMP[g.comparison], term_from_ast(g.term))
+
+
+def _body_literal(node: A.AST) -> BodyLit:
+    if node.ast_type == A.ASTType.ConditionalLiteral:
+        return CondLit(_plain_lit(node.literal), _condition(node.condition))
+    if node.ast_type != A.ASTType.Literal:
+        raise Unsupported(str(node.ast_type))
+    atom = node.atom
+    sign = _SIGN[node.sign]
+    if atom.ast_type == A.ASTType.BodyAggregate:
+        elements = tuple(
+            AggElem(tuple(term_from_ast(t) for t in e.terms), _condition(e.condition))
+            for e in atom.elements
+        )
+        return Agg(
+            _AGG[atom.function],
+            elements,
+            _guard_left(atom.left_guard),
+            _guard_right(atom.right_guard),
+            sign,
+        )
+    if atom.ast_type == A.ASTType.Aggregate:
+        elements_c = tuple(
+            CondLit(_plain_lit(e.literal), _condition(e.condition)) for e in atom.elements
+        )
+        return Agg(
+            "", elements_c, _guard_left(atom.left_guard), _guard_right(atom.right_guard), sign
+        )
+    if atom.ast_type == A.ASTType.BooleanConstant:
+        raise Unsupported("boolean constant")
+    return _literal(node)
+
+
+def _plain_lit(node: A.AST) -> Lit:
+    lit = _literal(node)
+    if not isinstance(lit, Lit):
+        raise Unsupported("comparison as conditional literal")
+    return lit
+
+
+def rule_from_ast(stm: A.AST, loc: SourceLocation) -> Rule:
+    head = stm.head
+    body = tuple(_body_literal(b) for b in stm.body)
+    if head.ast_type == A.ASTType.Literal:
+        if head.atom.ast_type == A.ASTType.BooleanConstant and not head.atom.value:
+            return Rule(None, body, loc)
+        lit = _literal(head)
+        if not isinstance(lit, Lit) or lit.sign != POS:
+            raise Unsupported("head literal")
+        return Rule(lit.atom, body, loc)
+    if head.ast_type == A.ASTType.Aggregate:
+        elements = tuple(
+            CondLit(_plain_lit(e.literal), _condition(e.condition)) for e in head.elements
+        )
+        lower, upper = _choice_bounds(head.left_guard, head.right_guard)
+        return Rule(Choice(elements, lower, upper), body, loc)
+    raise Unsupported(str(head.ast_type))
+
+
+def _choice_bounds(left: A.AST | None, right: A.AST | None) -> tuple[Term | None, Term | None]:
+    """The bounds ``lo { .. } hi`` of a choice head, whichever side clingo put them on."""
+    lower: Term | None = None
+    upper: Term | None = None
+    for guard, on_left in ((left, True), (right, False)):
+        if guard is None:
+            continue
+        op = _CMP[guard.comparison]
+        bound = term_from_ast(guard.term)
+        if not on_left:  # "AGG op t" reads as "t op' AGG"
+            op = {"<=": ">=", "<": ">", ">=": "<=", ">": "<", "=": "=", "!=": "!="}[op]
+        if op == "<=":
+            lower = bound
+        elif op == "<":
+            lower = BinOp("+", bound, Num(1))
+        elif op == ">=":
+            upper = bound
+        elif op == ">":
+            upper = BinOp("-", bound, Num(1))
+        elif op == "=":
+            lower = upper = bound
+        else:
+            raise Unsupported("choice bound !=")
+    return lower, upper

@@ -1,0 +1,107 @@
+"""``macrogen plan``: the least-length plan of an instance with any time-indexed encoding."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from macrogen.errors import InputError
+from macrogen.plan import MODES, Plan, plan
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "plan",
+        help="find a plan of least length (fewest steps)",
+        description="Find a sequential plan of least length with clingo. Exit status: 0 solved, "
+        "1 no plan up to the bound, 2 bad input, 3 time out.",
+    )
+    p.add_argument("encoding", help="the encoding (one-shot or multi-shot)")
+    p.add_argument("instance", nargs="+", help="the instance file(s)")
+    p.add_argument(
+        "--add",
+        action="append",
+        default=[],
+        metavar="FILE",
+        help="one more encoding file, loaded with the encoding (repeatable)",
+    )
+    p.add_argument("--mode", choices=MODES, default="incremental")
+    p.add_argument("--timeout", type=float, default=None, metavar="S", help="seconds in all")
+    p.add_argument("--max-horizon", type=int, default=None, metavar="H")
+    p.add_argument(
+        "--start-horizon",
+        default="0",
+        metavar="N|auto",
+        help="first horizon tried; 'auto' asks the domain for an admissible lower bound",
+    )
+    p.add_argument(
+        "--satisficing",
+        action="store_true",
+        help="return the first plan of a growing horizon schedule, not the shortest",
+    )
+    p.add_argument("--threads", type=int, default=1, metavar="K")
+    p.add_argument(
+        "--config",
+        default=None,
+        metavar="NAME",
+        help="clingo's --configuration (auto, frumpy, jumpy, tweety, handy, crafty, trendy, many)",
+    )
+    p.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    p.set_defaults(run=run)
+
+
+def _start(text: str) -> int | str:
+    if text == "auto":
+        return "auto"
+    try:
+        value = int(text)
+    except ValueError:
+        raise InputError(f"--start-horizon takes a number or 'auto', not '{text}'") from None
+    if value < 0:
+        raise InputError("--start-horizon must not be negative")
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    result = plan(
+        [args.encoding, *args.add],
+        args.instance,
+        mode=args.mode,
+        timeout=args.timeout,
+        max_horizon=args.max_horizon,
+        start_horizon=_start(args.start_horizon),
+        satisficing=args.satisficing,
+        threads=args.threads,
+        configuration=args.config,
+    )
+    if args.json:
+        json.dump(result.to_json(), sys.stdout)
+        sys.stdout.write("\n")
+    else:
+        sys.stdout.write(render(result))
+    return result.exit_status
+
+
+def render(result: Plan) -> str:
+    s = result.stats
+    timing = (
+        f"{s['total_s']:.2f} s (ground {s['ground_s']:.2f} s, solve {s['solve_s']:.2f} s), "
+        f"{s['horizons']} horizon{'s' if s['horizons'] != 1 else ''} tried, {s['mode']}"
+    )
+    if result.status == "no_plan":
+        return f"no plan up to the maximum horizon: {timing}\n"
+    if result.status == "timeout":
+        return f"time out before a plan was found: {timing}\n"
+    kind = "optimal plan" if result.optimal else "plan"
+    lines = [f"{kind} of {result.length} steps: {timing}"]
+    if result.lower_bound is not None:
+        lines[0] += f", lower bound {result.lower_bound}"
+    width = len(str(max((st.step for st in result.steps), default=0)))
+    for st in result.steps:
+        line = f"  {st.step:>{width}}  {st}"
+        if st.expands_to is not None:
+            inner = " ; ".join(f"{a}({','.join(str(x) for x in xs)})" for a, xs in st.expands_to)
+            line += f"  =  {inner}"
+        lines.append(line)
+    return "\n".join(lines) + "\n"

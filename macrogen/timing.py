@@ -1,0 +1,375 @@
+"""Where time is in a time-indexed encoding: the time variable of each rule, the time argument
+of each predicate, the horizon constant, the actions, and the level of every predicate.
+
+Found by structure, not by name: a rule's time variable is the ``V`` of ``time(V)`` (the time
+predicate is the unary predicate whose variable also appears as ``V+1``), or a ``V`` written as
+``V+1``/``V-1``, or compared with the horizon, or standing at a known time argument; the
+horizon is the constant that bounds the time variable (``T < timemax``), stands at a time
+argument (``hasAngle(L,A,timemax)``) or ends the time facts (``time(0..timemax)``). Multi-shot
+programs (``#program step(t)``) use the part's parameter instead.
+
+Levels place every time-indexed predicate on a time line where the state at ``T`` is point
+``T`` and an action at ``T`` (between states ``T`` and ``T+1``) is point ``T + 1/2``: actions
+and what is derived from them within a step are at the action level, fluents and what is
+derived from them at the state level.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+
+from macrogen.asp import Parsed, SourceStatement
+from macrogen.errors import ClassificationError, SourceLocation
+from macrogen.model import (
+    POS,
+    Agg,
+    AggElem,
+    Atom,
+    BinOp,
+    BodyLit,
+    Choice,
+    Cmp,
+    CondLit,
+    Interval,
+    Lit,
+    Num,
+    Rule,
+    Sym,
+    Term,
+    Var,
+    term_vars,
+)
+
+__all__ = ["Key", "TimeModel", "TimeRef", "analyse", "atoms_of", "time_ref"]
+
+Key = tuple[str, int]  # predicate name and arity, strong negation folded in
+ACTION, STATE = "action", "state"
+
+
+@dataclass(frozen=True)
+class TimeRef:
+    """What stands at a time argument: ``var + offset``, a number, or the horizon."""
+
+    offset: int | None = None  # relative to the rule's time variable
+    absolute: int | None = None
+    horizon: bool = False
+
+
+@dataclass
+class TimeModel:
+    horizon: str | None = None
+    time_pred: str | None = None
+    positions: dict[Key, int] = field(default_factory=dict)
+    actions: dict[Key, SourceLocation] = field(default_factory=dict)
+    levels: dict[Key, str] = field(default_factory=dict)
+    rule_var: dict[int, str | None] = field(default_factory=dict)  # statement index -> var
+    multishot: bool = False
+    step_param: str | None = None
+
+    def is_timed(self, atom: Atom) -> bool:
+        return (atom.pred, len(atom.args)) in self.positions
+
+    def time_arg(self, atom: Atom) -> Term | None:
+        pos = self.positions.get((atom.pred, len(atom.args)))
+        return None if pos is None else atom.args[pos]
+
+    def untimed(self, atom: Atom) -> Atom:
+        """``atom`` without its time argument (unchanged when it has none)."""
+        pos = self.positions.get((atom.pred, len(atom.args)))
+        if pos is None:
+            return atom
+        return Atom(atom.pred, atom.args[:pos] + atom.args[pos + 1 :], atom.neg)
+
+    def level(self, atom: Atom) -> str | None:
+        return self.levels.get((atom.pred, len(atom.args)))
+
+
+def key(atom: Atom) -> Key:
+    return (atom.pred, len(atom.args))
+
+
+def atoms_of(rule: Rule) -> Iterator[tuple[Atom, bool]]:
+    """Every atom of a rule with whether it is in the head."""
+    head = rule.head
+    if isinstance(head, Atom):
+        yield head, True
+    elif isinstance(head, Choice):
+        for e in head.elements:
+            yield e.lit.atom, True
+            for c in e.condition:
+                if isinstance(c, Lit):
+                    yield c.atom, False
+    for b in rule.body:
+        yield from _body_atoms(b)
+
+
+def _body_atoms(b: BodyLit) -> Iterator[tuple[Atom, bool]]:
+    if isinstance(b, Lit):
+        yield b.atom, False
+    elif isinstance(b, CondLit):
+        yield b.lit.atom, False
+        for c in b.condition:
+            if isinstance(c, Lit):
+                yield c.atom, False
+    elif isinstance(b, Agg):
+        for e in b.elements:
+            if isinstance(e, CondLit):
+                yield from _body_atoms(e)
+            else:
+                for c in e.condition:
+                    if isinstance(c, Lit):
+                        yield c.atom, False
+
+
+def _comparisons(rule: Rule) -> Iterator[Cmp]:
+    for b in rule.body:
+        if isinstance(b, Cmp):
+            yield b
+        elif isinstance(b, CondLit | Agg):
+            conds: list[Lit | Cmp] = []
+            if isinstance(b, CondLit):
+                conds.extend(b.condition)
+            else:
+                for e in b.elements:
+                    conds.extend(e.condition if isinstance(e, AggElem | CondLit) else ())
+            yield from (c for c in conds if isinstance(c, Cmp))
+
+
+def time_ref(term: Term, var: str | None, horizon: str | None) -> TimeRef | None:
+    """Read a time argument relative to ``var``; ``None`` when it is none of the forms."""
+    if isinstance(term, Num):
+        return TimeRef(absolute=term.value)
+    if isinstance(term, Sym) and horizon is not None and term.name == horizon:
+        return TimeRef(horizon=True)
+    if var is None:
+        return None
+    off = _offset(term, var)
+    return None if off is None else TimeRef(offset=off)
+
+
+def _offset(term: Term, var: str) -> int | None:
+    if isinstance(term, Var) and term.name == var:
+        return 0
+    if isinstance(term, BinOp) and term.op in "+-":
+        left, right = term.left, term.right
+        if isinstance(left, Var) and left.name == var and isinstance(right, Num):
+            return right.value if term.op == "+" else -right.value
+        if term.op == "+" and isinstance(right, Var) and right.name == var:
+            if isinstance(left, Num):
+                return left.value
+    return None
+
+
+def _shifted_var(term: Term) -> str | None:
+    """``V`` when ``term`` is ``V+k`` or ``V-k`` with ``k != 0``."""
+    if isinstance(term, BinOp) and term.op in "+-":
+        if isinstance(term.left, Var) and not term.left.is_wild and isinstance(term.right, Num):
+            return term.left.name if term.right.value != 0 else None
+        if term.op == "+" and isinstance(term.right, Var) and isinstance(term.left, Num):
+            return term.right.name if term.left.value != 0 else None
+    return None
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def analyse(parsed: Parsed, extra_actions: set[Key] | None = None) -> TimeModel:
+    """Find time in ``parsed`` (encoding and instance statements together)."""
+    tm = TimeModel()
+    rules = [(i, s) for i, s in enumerate(parsed.statements) if s.rule is not None]
+    step_parts = [s for s in parsed.statements if s.kind == "program" and s.name == "step"]
+    if step_parts:
+        tm.multishot = True
+        if len(step_parts[0].params) != 1:
+            raise ClassificationError(
+                "a multi-shot step part takes one parameter, the time step",
+                step_parts[0].location,
+            )
+        tm.step_param = step_parts[0].params[0]
+    else:
+        tm.time_pred = _find_time_pred(rules)
+        tm.horizon = _find_horizon(rules, tm.time_pred, parsed)
+    _find_positions(tm, rules)
+    _find_actions(tm, rules, extra_actions or set())
+    _find_levels(tm, rules)
+    return tm
+
+
+def _find_time_pred(rules: list[tuple[int, SourceStatement]]) -> str | None:
+    votes: Counter[str] = Counter()
+    for _, s in rules:
+        rule = s.rule
+        assert rule is not None
+        shifted = {v for a, _ in atoms_of(rule) for t in a.args if (v := _shifted_var(t))}
+        for b in rule.body:
+            if isinstance(b, Lit) and b.sign == POS and len(b.atom.args) == 1:
+                arg = b.atom.args[0]
+                if isinstance(arg, Var) and arg.name in shifted:
+                    votes[b.atom.pred] += 1
+        # facts time(0..H)
+        head = rule.head
+        if isinstance(head, Atom) and not rule.body and len(head.args) == 1:
+            if isinstance(head.args[0], Interval) and isinstance(head.args[0].hi, Sym):
+                votes[head.pred] += 1
+    return votes.most_common(1)[0][0] if votes else None
+
+
+def _time_vars(rule: Rule, tm: TimeModel) -> set[str]:
+    found: set[str] = set()
+    if tm.multishot:
+        return found
+    for b in rule.body:
+        if isinstance(b, Lit) and b.sign == POS and b.atom.pred == tm.time_pred:
+            if len(b.atom.args) == 1 and isinstance(b.atom.args[0], Var):
+                found.add(b.atom.args[0].name)
+    for a, _ in atoms_of(rule):
+        for t in a.args:
+            v = _shifted_var(t)
+            if v:
+                found.add(v)
+        pos = tm.positions.get(key(a))
+        if pos is not None and isinstance(a.args[pos], Var) and not a.args[pos].is_wild:
+            found.add(a.args[pos].name)  # type: ignore[union-attr]
+    if tm.horizon is not None:
+        for c in _comparisons(rule):
+            for side, other in ((c.left, c.right), (c.right, c.left)):
+                if isinstance(other, Sym) and other.name == tm.horizon:
+                    found.update(term_vars(side))
+    return found
+
+
+def _find_horizon(
+    rules: list[tuple[int, SourceStatement]], time_pred: str | None, parsed: Parsed
+) -> str | None:
+    compared: Counter[str] = Counter()
+    facts: Counter[str] = Counter()
+    for _, s in rules:
+        rule = s.rule
+        assert rule is not None
+        head = rule.head
+        if time_pred and isinstance(head, Atom) and head.pred == time_pred and len(head.args) == 1:
+            arg = head.args[0]
+            if isinstance(arg, Interval) and isinstance(arg.hi, Sym):
+                facts[arg.hi.name] += 1
+        tvars = set()
+        for b in rule.body:
+            if isinstance(b, Lit) and b.atom.pred == time_pred and len(b.atom.args) == 1:
+                tvars.update(term_vars(b.atom.args[0]))
+        for a, _ in atoms_of(rule):
+            tvars.update(v for t in a.args if (v := _shifted_var(t)))
+        for c in _comparisons(rule):
+            for side, other in ((c.left, c.right), (c.right, c.left)):
+                if isinstance(other, Sym) and set(term_vars(side)) & tvars:
+                    compared[other.name] += 1
+    consts = {s.name for s in parsed.statements if s.kind == "const"}
+    for pool in (compared, facts):
+        if pool:
+            names = [n for n, _ in pool.most_common()]
+            declared = [n for n in names if n in consts] or names
+            return declared[0]
+    return None
+
+
+def _find_positions(tm: TimeModel, rules: list[tuple[int, SourceStatement]]) -> None:
+    """Fixpoint: time arguments of predicates, and each rule's time variable."""
+    changed = True
+    while changed:
+        changed = False
+        for idx, s in rules:
+            rule = s.rule
+            assert rule is not None
+            if tm.multishot:
+                tvar = tm.step_param
+                cands = {tvar} if tvar else set()
+            else:
+                cands = _time_vars(rule, tm)
+            if len(cands) > 1:
+                tm.rule_var[idx] = None  # several time points: a multi-time rule
+                continue
+            tvar = next(iter(cands)) if cands else None
+            tm.rule_var[idx] = tvar
+            for a, _ in atoms_of(rule):
+                if a.pred == tm.time_pred and len(a.args) == 1:
+                    continue  # the time domain itself is not a time-indexed predicate
+                for i, t in enumerate(a.args):
+                    if _is_time_term(t, tvar, tm):
+                        k = key(a)
+                        if k not in tm.positions:
+                            tm.positions[k] = i
+                            changed = True
+                        break
+
+
+def _is_time_term(t: Term, tvar: str | None, tm: TimeModel) -> bool:
+    if tm.multishot:
+        return _param_offset(t, tm.step_param) is not None
+    if tvar is not None and _offset(t, tvar) is not None:
+        return True
+    return isinstance(t, Sym) and tm.horizon is not None and t.name == tm.horizon
+
+
+def _param_offset(t: Term, param: str | None) -> int | None:
+    if param is None:
+        return None
+    if isinstance(t, Sym) and t.name == param:
+        return 0
+    if isinstance(t, BinOp) and t.op in "+-" and isinstance(t.left, Sym):
+        if t.left.name == param and isinstance(t.right, Num):
+            return t.right.value if t.op == "+" else -t.right.value
+    return None
+
+
+def _find_actions(tm: TimeModel, rules: list[tuple[int, SourceStatement]], extra: set[Key]) -> None:
+    for _, s in rules:
+        rule = s.rule
+        assert rule is not None
+        if isinstance(rule.head, Choice):
+            for e in rule.head.elements:
+                k = key(e.lit.atom)
+                if k in tm.positions and k not in tm.actions:
+                    tm.actions[k] = s.location
+    for k in extra:
+        tm.actions.setdefault(k, SourceLocation("<directive>"))
+
+
+def offset_in(term: Term, tvar: str | None, tm: TimeModel) -> TimeRef | None:
+    """The time reference of a time argument in a rule whose time variable is ``tvar``."""
+    if tm.multishot:
+        off = _param_offset(term, tm.step_param)
+        if off is not None:
+            return TimeRef(offset=off)
+        return TimeRef(absolute=term.value) if isinstance(term, Num) else None
+    return time_ref(term, tvar, tm.horizon)
+
+
+def _find_levels(tm: TimeModel, rules: list[tuple[int, SourceStatement]]) -> None:
+    for k in tm.positions:
+        tm.levels[k] = ACTION if k in tm.actions else STATE
+    changed = True
+    while changed:
+        changed = False
+        for idx, s in rules:
+            rule = s.rule
+            assert rule is not None
+            head = rule.head
+            if not isinstance(head, Atom) or key(head) not in tm.positions:
+                continue
+            hk = key(head)
+            if tm.levels[hk] == ACTION:
+                continue
+            tvar = tm.rule_var.get(idx)
+            href = offset_in(head.args[tm.positions[hk]], tvar, tm)
+            if href is None or href.offset is None:
+                continue
+            for a, in_head in atoms_of(rule):
+                if in_head or key(a) not in tm.positions:
+                    continue
+                if tm.levels[key(a)] != ACTION:
+                    continue
+                ref = offset_in(a.args[tm.positions[key(a)]], tvar, tm)
+                if ref is not None and ref.offset == href.offset:
+                    tm.levels[hk] = ACTION
+                    changed = True
+                    break
