@@ -28,7 +28,6 @@ from macrogen.model import (
     Atom,
     BinOp,
     BodyLit,
-    Choice,
     Cmp,
     CondLit,
     Lit,
@@ -37,7 +36,10 @@ from macrogen.model import (
     Sym,
     Term,
     Var,
+    map_rule,
     map_terms,
+    plus,
+    simplify,
 )
 from macrogen.timing import ACTION, TimeModel, atoms_of, key, offset_in
 
@@ -321,10 +323,10 @@ def _shift(rule: Rule, tvar: str, delta: int | None) -> Rule:
 
     def repl(t: Term) -> Term | None:
         if isinstance(t, Var) and t.name == tvar:
-            return Num(0) if delta is None else _plus(Sym(PARAM), delta)
+            return Num(0) if delta is None else plus(Sym(PARAM), delta)
         return None
 
-    return _map_rule(rule, lambda t: _simplify(map_terms(t, repl)))
+    return map_rule(rule, lambda t: simplify(map_terms(t, repl)))
 
 
 def _substitute_horizon(rule: Rule, horizon: str | None) -> Rule:
@@ -333,77 +335,4 @@ def _substitute_horizon(rule: Rule, horizon: str | None) -> Rule:
             return Sym(PARAM)
         return None
 
-    return _map_rule(rule, lambda t: map_terms(t, repl))
-
-
-def _plus(t: Term, k: int) -> Term:
-    if k == 0:
-        return t
-    return BinOp("+", t, Num(k)) if k > 0 else BinOp("-", t, Num(-k))
-
-
-def _linear(t: Term) -> tuple[Term, int] | None:
-    """``(base, k)`` for ``base + k`` built from + and - of numbers."""
-    if isinstance(t, BinOp) and t.op in "+-" and isinstance(t.right, Num):
-        inner = _linear(t.left)
-        sign = 1 if t.op == "+" else -1
-        if inner is not None:
-            return inner[0], inner[1] + sign * t.right.value
-        return t.left, sign * t.right.value
-    return None
-
-
-def _simplify(t: Term) -> Term:
-    def fold(node: Term) -> Term | None:
-        lin = _linear(node)
-        if lin is not None and isinstance(lin[0], Sym | Var):
-            return _plus(lin[0], lin[1])
-        if isinstance(node, BinOp) and isinstance(node.left, Num) and isinstance(node.right, Num):
-            if node.op == "+":
-                return Num(node.left.value + node.right.value)
-            if node.op == "-":
-                return Num(node.left.value - node.right.value)
-        return None
-
-    return map_terms(t, fold)
-
-
-def _map_rule(rule: Rule, f) -> Rule:  # type: ignore[no-untyped-def]
-    def atom(a: Atom) -> Atom:
-        return Atom(a.pred, tuple(f(x) for x in a.args), a.neg)
-
-    def lit(x: Lit | Cmp) -> Lit | Cmp:
-        if isinstance(x, Lit):
-            return Lit(atom(x.atom), x.sign)
-        return Cmp(x.op, f(x.left), f(x.right))
-
-    def cond(c: CondLit) -> CondLit:
-        inner = lit(c.lit)
-        assert isinstance(inner, Lit)
-        return CondLit(inner, tuple(lit(y) for y in c.condition))
-
-    def body(b: BodyLit) -> BodyLit:
-        if isinstance(b, Lit | Cmp):
-            return lit(b)
-        if isinstance(b, CondLit):
-            return cond(b)
-        elements = tuple(
-            cond(e)
-            if isinstance(e, CondLit)
-            else AggElem(tuple(f(x) for x in e.terms), tuple(lit(y) for y in e.condition))
-            for e in b.elements
-        )
-        left = None if b.left is None else (f(b.left[0]), b.left[1])
-        right = None if b.right is None else (b.right[0], f(b.right[1]))
-        return Agg(b.function, elements, left, right, b.sign)
-
-    head = rule.head
-    if isinstance(head, Atom):
-        head = atom(head)
-    elif isinstance(head, Choice):
-        head = Choice(
-            tuple(cond(e) for e in head.elements),
-            None if head.lower is None else f(head.lower),
-            None if head.upper is None else f(head.upper),
-        )
-    return Rule(head, tuple(body(b) for b in rule.body), rule.location)
+    return map_rule(rule, lambda t: map_terms(t, repl))

@@ -45,13 +45,17 @@ __all__ = [
     "Num",
     "Rule",
     "Signature",
+    "Statement",
     "Step",
     "Str",
     "Sym",
     "Term",
     "UnOp",
     "Var",
+    "map_rule",
     "map_terms",
+    "plus",
+    "simplify",
     "term_vars",
 ]
 
@@ -409,19 +413,23 @@ class Effect:
     atom: Atom
     condition: tuple[BodyLit, ...] = ()
     location: SourceLocation | None = field(default=None, compare=False)
+    # How the encoding states it: "effect" (an effect rule), "frame" (a `not a(..)` exception
+    # of the frame rule), "aux" (an exception through an auxiliary or an aggregate over one),
+    # "strongneg" (a rule for `-f(..,T+1)`). The emitter names macros the same way.
+    via: str = field(default="effect", compare=False)
 
     def __str__(self) -> str:
         if not self.condition:
             return str(self.atom)
-        return f"{self.atom} if {', '.join(str(c) for c in self.condition)}"
+        return f"{self.atom} : {', '.join(str(c) for c in self.condition)}"
 
 
 @dataclass(frozen=True)
 class LocalConstraint:
     """An integrity constraint on one action (``:- a(..), not ok(..)``) and its helper rules.
 
-    ``body`` is the constraint without the action atom; ``helpers`` are the rules of the
-    auxiliaries it reads (time arguments and the action atom kept, as written).
+    ``body`` is the constraint without the action atom (atoms without time); ``helpers`` are
+    the rules of the auxiliaries it reads, written like :attr:`ActionSchema.registry`.
     """
 
     body: tuple[BodyLit, ...]
@@ -452,6 +460,16 @@ class ActionSchema:
     conditional: tuple[Effect, ...] = ()
     constraints: tuple[LocalConstraint, ...] = ()
     location: SourceLocation | None = field(default=None, compare=False)
+    # Rules of auxiliaries derived from this action alone (registries such as
+    # `action(T,a(X))`, delete auxiliaries such as `turned(L,T)`): time variable `T`, variables
+    # named by the action's parameters, the action's own atom left out of the body (it is
+    # implied). A macro gets a counterpart of each, with its own atom in the body.
+    registry: tuple[Rule, ...] = ()
+    # State-reading conditions of the choice rule that are not plain atoms (aggregates,
+    # conditional literals), time argument kept.
+    pre_other: tuple[BodyLit, ...] = ()
+    # Upper bound of the action's choice rule, when it has one: `{ a(X,T) : c(X) } 1`.
+    choice_upper: Term | None = None
 
     @property
     def arity(self) -> int:
@@ -523,12 +541,34 @@ class Domain:
     horizon: str | None
     statements: tuple[Statement, ...] = ()
     time_var: str = "T"
+    # (name, arity with time, index of the time argument) of every time-indexed predicate
+    time_positions: tuple[tuple[str, int, int], ...] = ()
+    # auxiliaries derived from the state within a step (`blocked(L,T)`), as name/arity
+    derived: tuple[Signature, ...] = ()
 
     def action(self, name: str) -> ActionSchema | None:
         for a in self.actions:
             if a.name == name:
                 return a
         return None
+
+    def time_index(self, name: str, arity: int) -> int | None:
+        """Index of the time argument of ``name/arity`` (arity with time), if it has one."""
+        for n, a, i in self.time_positions:
+            if n == name and a == arity:
+                return i
+        return None
+
+    def is_fluent(self, atom: Atom) -> bool:
+        """``atom`` is a fluent atom written without its time argument."""
+        return Signature(atom.pred, len(atom.args) + 1) in self.fluents
+
+    def timed(self, atom: Atom, time: Term) -> Atom:
+        """``atom`` (written without time) with ``time`` put back at its time argument."""
+        i = self.time_index(atom.pred, len(atom.args) + 1)
+        if i is None:
+            return atom
+        return Atom(atom.pred, (*atom.args[:i], time, *atom.args[i:]), atom.neg)
 
 
 @dataclass(frozen=True)
@@ -541,3 +581,86 @@ class Statement:
     rule: Rule | None = None
     actions: tuple[str, ...] = ()
     fluent: Signature | None = None
+
+
+# ---------------------------------------------------------------------------------------------
+# rewriting
+
+
+def plus(t: Term, k: int) -> Term:
+    """``t + k`` written the way people write it (``t``, ``t+1``, ``t-1``)."""
+    if k == 0:
+        return t
+    return BinOp("+", t, Num(k)) if k > 0 else BinOp("-", t, Num(-k))
+
+
+def _linear(t: Term) -> tuple[Term, int] | None:
+    """``(base, k)`` for ``base + k`` built from + and - of numbers."""
+    if isinstance(t, BinOp) and t.op in "+-" and isinstance(t.right, Num):
+        inner = _linear(t.left)
+        sign = 1 if t.op == "+" else -1
+        if inner is not None:
+            return inner[0], inner[1] + sign * t.right.value
+        return t.left, sign * t.right.value
+    return None
+
+
+def simplify(t: Term) -> Term:
+    """Fold ``(x + a) - b`` into ``x + (a-b)`` and number arithmetic, bottom-up."""
+
+    def fold(node: Term) -> Term | None:
+        lin = _linear(node)
+        if lin is not None and isinstance(lin[0], Sym | Var):
+            return plus(lin[0], lin[1])
+        if isinstance(node, BinOp) and isinstance(node.left, Num) and isinstance(node.right, Num):
+            if node.op == "+":
+                return Num(node.left.value + node.right.value)
+            if node.op == "-":
+                return Num(node.left.value - node.right.value)
+        return None
+
+    return map_terms(t, fold)
+
+
+def map_rule(rule: Rule, f: Callable[[Term], Term]) -> Rule:
+    """``rule`` with ``f`` applied to every top-level term (atom arguments, comparison sides,
+    aggregate terms and guards, choice bounds)."""
+
+    def atom(a: Atom) -> Atom:
+        return Atom(a.pred, tuple(f(x) for x in a.args), a.neg)
+
+    def lit(x: Lit | Cmp) -> Lit | Cmp:
+        if isinstance(x, Lit):
+            return Lit(atom(x.atom), x.sign)
+        return Cmp(x.op, f(x.left), f(x.right))
+
+    def cond(c: CondLit) -> CondLit:
+        inner = lit(c.lit)
+        assert isinstance(inner, Lit)
+        return CondLit(inner, tuple(lit(y) for y in c.condition))
+
+    def body(b: BodyLit) -> BodyLit:
+        if isinstance(b, Lit | Cmp):
+            return lit(b)
+        if isinstance(b, CondLit):
+            return cond(b)
+        elements = tuple(
+            cond(e)
+            if isinstance(e, CondLit)
+            else AggElem(tuple(f(x) for x in e.terms), tuple(lit(y) for y in e.condition))
+            for e in b.elements
+        )
+        left = None if b.left is None else (f(b.left[0]), b.left[1])
+        right = None if b.right is None else (b.right[0], f(b.right[1]))
+        return Agg(b.function, elements, left, right, b.sign)
+
+    head = rule.head
+    if isinstance(head, Atom):
+        head = atom(head)
+    elif isinstance(head, Choice):
+        head = Choice(
+            tuple(cond(e) for e in head.elements),
+            None if head.lower is None else f(head.lower),
+            None if head.upper is None else f(head.upper),
+        )
+    return Rule(head, tuple(body(b) for b in rule.body), rule.location)

@@ -42,7 +42,16 @@ from macrogen.model import (
     term_vars,
 )
 
-__all__ = ["Key", "TimeModel", "TimeRef", "analyse", "atoms_of", "time_ref"]
+__all__ = [
+    "Key",
+    "TimeModel",
+    "TimeRef",
+    "analyse",
+    "atoms_of",
+    "body_atoms",
+    "offset_in",
+    "time_ref",
+]
 
 Key = tuple[str, int]  # predicate name and arity, strong negation folded in
 ACTION, STATE = "action", "state"
@@ -102,10 +111,10 @@ def atoms_of(rule: Rule) -> Iterator[tuple[Atom, bool]]:
                 if isinstance(c, Lit):
                     yield c.atom, False
     for b in rule.body:
-        yield from _body_atoms(b)
+        yield from body_atoms(b)
 
 
-def _body_atoms(b: BodyLit) -> Iterator[tuple[Atom, bool]]:
+def body_atoms(b: BodyLit) -> Iterator[tuple[Atom, bool]]:
     if isinstance(b, Lit):
         yield b.atom, False
     elif isinstance(b, CondLit):
@@ -116,7 +125,7 @@ def _body_atoms(b: BodyLit) -> Iterator[tuple[Atom, bool]]:
     elif isinstance(b, Agg):
         for e in b.elements:
             if isinstance(e, CondLit):
-                yield from _body_atoms(e)
+                yield from body_atoms(e)
             else:
                 for c in e.condition:
                     if isinstance(c, Lit):
@@ -175,8 +184,11 @@ def _shifted_var(term: Term) -> str | None:
 # ---------------------------------------------------------------------------------------------
 
 
-def analyse(parsed: Parsed, extra_actions: set[Key] | None = None) -> TimeModel:
-    """Find time in ``parsed`` (encoding and instance statements together)."""
+def analyse(
+    parsed: Parsed, extra_actions: set[Key] | None = None, horizon: str | None = None
+) -> TimeModel:
+    """Find time in ``parsed`` (encoding and instance statements together); ``horizon``
+    names the horizon constant when the caller knows it."""
     tm = TimeModel()
     rules = [(i, s) for i, s in enumerate(parsed.statements) if s.rule is not None]
     step_parts = [s for s in parsed.statements if s.kind == "program" and s.name == "step"]
@@ -190,7 +202,7 @@ def analyse(parsed: Parsed, extra_actions: set[Key] | None = None) -> TimeModel:
         tm.step_param = step_parts[0].params[0]
     else:
         tm.time_pred = _find_time_pred(rules)
-        tm.horizon = _find_horizon(rules, tm.time_pred, parsed)
+        tm.horizon = horizon or _find_horizon(rules, tm.time_pred, parsed)
     _find_positions(tm, rules)
     _find_actions(tm, rules, extra_actions or set())
     _find_levels(tm, rules)
