@@ -1,0 +1,283 @@
+"""What a benchmark runs: encodings, instances, settings, and the (encoding, instance) pairs.
+
+Encodings come from ``NAME=PATH,...`` where a path may join several files with ``+`` (the
+first is the encoding, the others are added to it). Instances come from a directory in the
+published layout ``DIR/<links>_<angles>/*.lp`` (or ``*.asp``); the class is read from the
+directory name.
+
+>>> Settings(timeout=300, memory_mb=16384, mode="restart").planner_args_json
+'[]'
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from macrogen.errors import InputError, SourceLocation
+
+__all__ = [
+    "INSTANCE_SUFFIXES",
+    "MODES",
+    "Encoding",
+    "Instance",
+    "RunKey",
+    "Settings",
+    "Task",
+    "discover_instances",
+    "load_encoding",
+    "load_instance",
+    "make_tasks",
+    "parse_encodings",
+    "sha256_file",
+]
+
+INSTANCE_SUFFIXES = (".lp", ".asp")
+MODES = ("restart", "incremental")
+
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*\Z")
+_CLASS = re.compile(r"(\d+)_(\d+)\Z")
+
+# (encoding name, encoding hash, instance name, instance hash, mode, timeout, planner args)
+RunKey = tuple[str, str, str, str, str, float, str]
+
+
+def sha256_file(path: Path, what: str = "file") -> str:
+    """The hex sha256 of the bytes of ``path``; :class:`InputError` if it cannot be read."""
+    where = SourceLocation(str(path))
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()
+    except FileNotFoundError:
+        raise InputError(f"no such {what}", where) from None
+    except IsADirectoryError:
+        raise InputError(f"expected a {what}, found a directory", where) from None
+    except OSError as exc:
+        raise InputError(f"cannot read {what}: {exc.strerror}", where) from None
+
+
+@dataclass(frozen=True)
+class Encoding:
+    """A named encoding: its files (the first is the main one) and their digests."""
+
+    name: str
+    files: tuple[Path, ...]
+    file_hashes: tuple[str, ...]
+
+    @property
+    def sha256(self) -> str:
+        """sha256 over the parts' hex digests, one per line, in order."""
+        return hashlib.sha256("\n".join(self.file_hashes).encode()).hexdigest()
+
+    def files_json(self) -> str:
+        """The parts as JSON: ``[{"path": ..., "sha256": ...}, ...]``."""
+        parts = [
+            {"path": str(p), "sha256": h} for p, h in zip(self.files, self.file_hashes, strict=True)
+        ]
+        return json.dumps(parts)
+
+
+@dataclass(frozen=True)
+class Instance:
+    """One instance file; ``name`` is ``<links>_<angles>/<file>``, its identity in the store."""
+
+    path: Path
+    name: str
+    links: int
+    angles: int
+    sha256: str
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How every pair of a benchmark is run."""
+
+    timeout: float
+    memory_mb: int | None
+    mode: str
+    planner_args: tuple[str, ...] = ()
+    grace: float = 10.0
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise InputError(f"unknown mode {self.mode!r} (expected one of {', '.join(MODES)})")
+        if not self.timeout > 0:
+            raise InputError(f"the timeout must be positive, not {self.timeout}")
+        if self.memory_mb is not None and self.memory_mb <= 0:
+            raise InputError(f"the memory limit must be positive, not {self.memory_mb}")
+        if self.grace < 0:
+            raise InputError(f"the grace period must not be negative, not {self.grace}")
+
+    @property
+    def planner_args_json(self) -> str:
+        return json.dumps(list(self.planner_args))
+
+
+@dataclass(frozen=True)
+class Task:
+    """One (encoding, instance) pair under its settings."""
+
+    encoding: Encoding
+    instance: Instance
+    settings: Settings
+
+    @property
+    def key(self) -> RunKey:
+        """What makes two runs the same run: a stored row with this key is not run again."""
+        return (
+            self.encoding.name,
+            self.encoding.sha256,
+            self.instance.name,
+            self.instance.sha256,
+            self.settings.mode,
+            float(self.settings.timeout),
+            self.settings.planner_args_json,
+        )
+
+    @property
+    def label(self) -> str:
+        return f"{self.encoding.name}:{self.instance.name}"
+
+    def to_json(self) -> dict[str, Any]:
+        """Everything needed to run this task elsewhere (a Slurm array task)."""
+        return {
+            "encoding": self.encoding.name,
+            "encoding_files": [str(p) for p in self.encoding.files],
+            "encoding_file_hashes": list(self.encoding.file_hashes),
+            "instance": self.instance.name,
+            "instance_path": str(self.instance.path),
+            "instance_hash": self.instance.sha256,
+            "links": self.instance.links,
+            "angles": self.instance.angles,
+            "timeout_s": self.settings.timeout,
+            "memory_limit_mb": self.settings.memory_mb,
+            "grace_s": self.settings.grace,
+            "mode": self.settings.mode,
+            "planner_args": list(self.settings.planner_args),
+        }
+
+    @classmethod
+    def from_json(cls, data: Mapping[str, Any], where: str) -> Task:
+        """Rebuild a task from :meth:`to_json`, checking that no file changed since."""
+        try:
+            encoding = load_encoding(data["encoding"], [Path(p) for p in data["encoding_files"]])
+            instance = load_instance(
+                Path(data["instance_path"]), data["instance"], data["links"], data["angles"]
+            )
+            settings = Settings(
+                timeout=float(data["timeout_s"]),
+                memory_mb=data["memory_limit_mb"],
+                mode=data["mode"],
+                planner_args=tuple(data["planner_args"]),
+                grace=float(data["grace_s"]),
+            )
+            hashes = (tuple(data["encoding_file_hashes"]), data["instance_hash"])
+        except (KeyError, TypeError, ValueError) as exc:
+            raise InputError(f"malformed task ({exc})", SourceLocation(where)) from None
+        if hashes != (encoding.file_hashes, instance.sha256):
+            raise InputError(
+                f"the files of {encoding.name} on {instance.name} changed since the task was "
+                "written; emit the job again",
+                SourceLocation(where),
+            )
+        return cls(encoding, instance, settings)
+
+
+def load_encoding(name: str, files: Sequence[Path]) -> Encoding:
+    """An :class:`Encoding` from its name and files, hashing each file."""
+    if not _NAME.match(name):
+        raise InputError(
+            f"bad encoding name {name!r} (letters, digits, '_', '.', '-'; not first '_.-')"
+        )
+    if not files:
+        raise InputError(f"encoding {name} has no file")
+    hashes = tuple(sha256_file(p, "encoding file") for p in files)
+    return Encoding(name, tuple(files), hashes)
+
+
+def parse_encodings(specs: Iterable[str]) -> tuple[Encoding, ...]:
+    """Read ``NAME=PATH[+PATH...],...`` (several specs are joined), in the order given.
+
+    Paths are made absolute, so that the store and Slurm tasks do not depend on the working
+    directory.
+    """
+    encodings: list[Encoding] = []
+    for spec in specs:
+        for item in spec.split(","):
+            item = item.strip()
+            if not item:
+                continue
+            name, sep, paths = item.partition("=")
+            if not sep or not name.strip() or not paths.strip():
+                raise InputError(f"malformed --encodings item {item!r} (expected NAME=PATH)")
+            parts = [p.strip() for p in paths.split("+")]
+            if not all(parts):
+                raise InputError(f"malformed --encodings item {item!r} (an empty file name)")
+            encodings.append(load_encoding(name.strip(), [Path(p).absolute() for p in parts]))
+    if not encodings:
+        raise InputError("no encoding given (--encodings NAME=PATH,...)")
+    seen: set[str] = set()
+    for enc in encodings:
+        if enc.name in seen:
+            raise InputError(f"encoding name {enc.name} given twice")
+        seen.add(enc.name)
+    return tuple(encodings)
+
+
+def load_instance(path: Path, name: str, links: int, angles: int) -> Instance:
+    return Instance(path, name, int(links), int(angles), sha256_file(path, "instance"))
+
+
+def _natural(text: str) -> list[tuple[int, int | str]]:
+    """Sort key that puts ``i2`` before ``i10``."""
+    return [(0, int(tok)) if tok.isdigit() else (1, tok) for tok in re.split(r"(\d+)", text) if tok]
+
+
+def _class_dirs(directory: Path) -> list[tuple[Path, int, int]]:
+    own = _CLASS.match(directory.name)
+    if own and any(_instance_files(directory)):
+        return [(directory, int(own[1]), int(own[2]))]
+    found = []
+    for sub in directory.iterdir():
+        m = _CLASS.match(sub.name)
+        if m and sub.is_dir():
+            found.append((sub, int(m[1]), int(m[2])))
+    return sorted(found, key=lambda c: (c[1], c[2]))
+
+
+def _instance_files(directory: Path) -> list[Path]:
+    files = [p for p in directory.iterdir() if p.suffix in INSTANCE_SUFFIXES and p.is_file()]
+    return sorted(files, key=lambda p: _natural(p.name))
+
+
+def discover_instances(directory: str | Path) -> tuple[Instance, ...]:
+    """Every instance of ``DIR/<links>_<angles>/*.lp|*.asp``, by class then file name.
+
+    ``DIR`` may also be one class directory itself (its name is ``<links>_<angles>``).
+    """
+    root = Path(directory).absolute()
+    if not root.is_dir():
+        what = "not a directory" if root.exists() else "no such instance directory"
+        raise InputError(what, SourceLocation(str(directory)))
+    instances = [
+        load_instance(path, f"{cls.name}/{path.name}", links, angles)
+        for cls, links, angles in _class_dirs(root)
+        for path in _instance_files(cls)
+    ]
+    if not instances:
+        raise InputError(
+            "no instances found (expected <links>_<angles>/*.lp or *.asp)",
+            SourceLocation(str(directory)),
+        )
+    return tuple(instances)
+
+
+def make_tasks(
+    encodings: Sequence[Encoding], instances: Sequence[Instance], settings: Settings
+) -> list[Task]:
+    """Every pair, instance by instance, so that a partial run covers all encodings evenly."""
+    return [Task(enc, inst, settings) for inst in instances for enc in encodings]

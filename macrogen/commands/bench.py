@@ -1,0 +1,280 @@
+"""``macrogen bench``: plan every (encoding, instance) pair under limits, rows into SQLite.
+
+Four forms: a local run (``--jobs`` cores), ``--emit-slurm DIR`` (a job array instead),
+``--collect DIR`` (merge a job's results into the store), and ``--run-task DIR`` (what each
+array task runs). See docs/cli-bench.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shlex
+import signal
+import sys
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from types import FrameType
+
+from macrogen.bench import (
+    DEFAULT_PLANNER,
+    STATUSES,
+    Record,
+    Settings,
+    Store,
+    discover_instances,
+    make_tasks,
+    parse_encodings,
+    pending_tasks,
+    run_benchmark,
+)
+from macrogen.bench.slurm import collect, emit_slurm, run_array_task
+from macrogen.bench.tasks import MODES, RunKey
+from macrogen.errors import InputError
+
+__all__ = ["register", "run"]
+
+DEFAULT_DB = "results.sqlite"
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    parser = subparsers.add_parser(
+        "bench",
+        help="benchmark encodings on instances (time and memory limits, SQLite store)",
+        description="Plan every (encoding, instance) pair in its own process under time and "
+        "memory limits and store each result in SQLite as it finishes; an interrupted run "
+        "resumes where it stopped. Exit status 1 when a run ended in error.",
+    )
+    what = parser.add_argument_group("what to run")
+    what.add_argument(
+        "--encodings",
+        action="append",
+        metavar="NAME=PATH[+PATH],...",
+        help="named encodings; '+' joins files into one encoding (the first is the main one)",
+    )
+    what.add_argument("--instances", metavar="DIR", help="DIR/<links>_<angles>/*.lp or *.asp")
+    how = parser.add_argument_group("how")
+    how.add_argument("--timeout", type=float, default=300.0, metavar="S", help="default 300")
+    how.add_argument(
+        "--memory-limit",
+        type=int,
+        default=16384,
+        metavar="MB",
+        help="address-space limit per run, default 16384; 0 for none",
+    )
+    how.add_argument(
+        "--grace",
+        type=float,
+        default=10.0,
+        metavar="S",
+        help="the runner kills a planner still running at timeout + S (default 10)",
+    )
+    how.add_argument("--jobs", type=int, default=1, metavar="N", help="runs at a time (default 1)")
+    how.add_argument("--mode", default="restart", help=f"{' | '.join(MODES)} (default restart)")
+    how.add_argument(
+        "--plan-args",
+        default="",
+        metavar="ARGS",
+        help='extra planner options, one string: --plan-args "--start-horizon auto"',
+    )
+    how.add_argument(
+        "--planner",
+        metavar="CMD",
+        help="planner command (default: this Python's `-m macrogen plan`)",
+    )
+    how.add_argument(
+        "--retry",
+        default="",
+        metavar="STATUS,...",
+        help="run again the stored pairs with these statuses (e.g. error,memout)",
+    )
+    how.add_argument("--db", default=DEFAULT_DB, metavar="FILE", help=f"default {DEFAULT_DB}")
+    how.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="progress bar (default: when stderr is a terminal)",
+    )
+    slurm = parser.add_argument_group("Slurm")
+    forms = slurm.add_mutually_exclusive_group()
+    forms.add_argument("--emit-slurm", metavar="DIR", help="write a job array instead of running")
+    forms.add_argument("--collect", metavar="DIR", help="merge a job's results into --db")
+    forms.add_argument("--run-task", metavar="DIR", help="run one array task (the job does this)")
+    slurm.add_argument(
+        "--task-index",
+        type=int,
+        metavar="I",
+        help="with --run-task (default: $SLURM_ARRAY_TASK_ID + $MACROGEN_TASK_OFFSET)",
+    )
+    slurm.add_argument(
+        "--sbatch",
+        action="append",
+        default=[],
+        metavar="OPTION",
+        help="with --emit-slurm: an extra #SBATCH line, e.g. --sbatch=--partition=long",
+    )
+    parser.set_defaults(run=run)
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def _split(text: str, what: str) -> list[str]:
+    try:
+        return shlex.split(text)
+    except ValueError as exc:
+        raise InputError(f"cannot read {what} {text!r}: {exc}") from None
+
+
+def _settings(args: argparse.Namespace) -> Settings:
+    memory = args.memory_limit if args.memory_limit != 0 else None
+    planner_args = tuple(_split(args.plan_args, "--plan-args"))
+    return Settings(args.timeout, memory, args.mode, planner_args, args.grace)
+
+
+def _planner(args: argparse.Namespace) -> list[str]:
+    if args.planner is None:
+        return list(DEFAULT_PLANNER)
+    words = _split(args.planner, "--planner")
+    if not words:
+        raise InputError("--planner is empty")
+    return words
+
+
+def _retry(text: str) -> list[str]:
+    statuses = [s.strip() for s in text.split(",") if s.strip()]
+    unknown = [s for s in statuses if s not in STATUSES]
+    if unknown:
+        raise InputError(f"unknown status {', '.join(unknown)} (statuses: {', '.join(STATUSES)})")
+    return statuses
+
+
+def _require(args: argparse.Namespace) -> None:
+    if not args.encodings:
+        raise InputError("--encodings NAME=PATH,... is required")
+    if not args.instances:
+        raise InputError("--instances DIR is required")
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be at least 1, not {args.jobs}")
+
+
+@contextmanager
+def _sigterm_interrupts() -> Iterator[None]:
+    """Turn SIGTERM (kill, scancel) into KeyboardInterrupt, so that children are stopped."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def interrupt(signum: int, frame: FrameType | None) -> None:
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
+
+
+def _run_local(args: argparse.Namespace) -> int:
+    _require(args)
+    settings = _settings(args)
+    encodings = parse_encodings(args.encodings)
+    instances = discover_instances(args.instances)
+    planner = _planner(args)
+    retry = _retry(args.retry)
+    kept: list[Record] = []
+    with Store.create_or_open(args.db) as store, _sigterm_interrupts():
+        try:
+            summary = run_benchmark(
+                store,
+                encodings,
+                instances,
+                settings,
+                jobs=args.jobs,
+                planner=planner,
+                retry=retry,
+                progress=args.progress,
+                on_record=kept.append,
+            )
+        except KeyboardInterrupt:
+            print(
+                f"macrogen bench: kept {len(kept)} finished runs in {args.db}; "
+                "the same command resumes",
+                file=sys.stderr,
+            )
+            raise
+    print(f"{summary} -> {args.db}")
+    errors = summary.statuses.get("error", 0)
+    if errors:
+        print(
+            f"macrogen bench: {errors} runs ended in error (see the message and stderr_tail "
+            "columns)",
+            file=sys.stderr,
+        )
+    return 1 if errors else 0
+
+
+def _emit(args: argparse.Namespace) -> int:
+    _require(args)
+    settings = _settings(args)
+    tasks = make_tasks(
+        parse_encodings(args.encodings), discover_instances(args.instances), settings
+    )
+    stored: dict[RunKey, str] = {}
+    if Path(args.db).exists():
+        with Store.open_existing(args.db) as store:
+            stored = dict(store.statuses())
+    todo = pending_tasks(tasks, stored, _retry(args.retry))
+    script = emit_slurm(todo, args.emit_slurm, _planner(args), sbatch_options=args.sbatch)
+    skipped = len(tasks) - len(todo)
+    print(f"{len(todo)} tasks ({skipped} already in {args.db}) -> sbatch {script}")
+    return 0
+
+
+def _collect(args: argparse.Namespace) -> int:
+    with Store.create_or_open(args.db) as store:
+        summary = collect(args.collect, store)
+    print(f"{summary.added} rows added, {summary.present} already stored -> {args.db}")
+    if summary.missing:
+        shown = ", ".join(map(str, summary.missing[:20]))
+        more = " ..." if len(summary.missing) > 20 else ""
+        print(
+            f"macrogen bench: {len(summary.missing)} tasks have no result yet: {shown}{more}",
+            file=sys.stderr,
+        )
+    return 0
+
+
+def _task_index(args: argparse.Namespace) -> int:
+    if args.task_index is not None:
+        return int(args.task_index)
+    try:
+        index = int(os.environ["SLURM_ARRAY_TASK_ID"])
+        offset = int(os.environ.get("MACROGEN_TASK_OFFSET", "0") or "0")
+    except KeyError:
+        raise InputError("--run-task needs --task-index or $SLURM_ARRAY_TASK_ID") from None
+    except ValueError:
+        raise InputError(
+            "$SLURM_ARRAY_TASK_ID and $MACROGEN_TASK_OFFSET must be integers"
+        ) from None
+    return index + offset
+
+
+def _run_task(args: argparse.Namespace) -> int:
+    index = _task_index(args)
+    with _sigterm_interrupts():
+        written = run_array_task(args.run_task, index)
+    print(f"task {index}: " + (f"-> {written}" if written else "result already there"))
+    return 0
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.collect:
+        return _collect(args)
+    if args.run_task:
+        return _run_task(args)
+    if args.emit_slurm:
+        return _emit(args)
+    return _run_local(args)
