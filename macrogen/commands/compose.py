@@ -1,0 +1,44 @@
+"""``macrogen compose``: compose the macros of a spec and write the macro encoding."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from macrogen.describe import action_text
+from macrogen.fileio import write_atomic
+from macrogen.pipeline import compile_macros
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "compose",
+        help="compose macros and write the macro encoding",
+        description="Compose the macros of SPEC over the actions of BASE with the published "
+        "formulas and write the macro encoding (macros added to the simple actions, or "
+        "replacing them with --only-macros), one-shot or multi-shot (--incremental).",
+    )
+    p.add_argument("base", help="the base encoding")
+    p.add_argument("spec", help="the macro specification")
+    p.add_argument("--out", required=True, metavar="OUT.lp", help="where to write the encoding")
+    p.add_argument("--only-macros", action="store_true", help="drop the simple actions")
+    p.add_argument("--incremental", action="store_true", help="clingo's multi-shot form")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    compiled = compile_macros(args.base, args.spec)
+    text = compiled.text(only_macros=args.only_macros, incremental=args.incremental, name=args.out)
+    write_atomic(args.out, text)
+    if not args.quiet:
+        for c in compiled.compositions:
+            sys.stdout.write(c.macro.spec_text() + "\n")
+            for note in c.macro.notes:
+                sys.stdout.write(f"  binding  {note}\n")
+            sys.stdout.write(action_text(c.macro.schema, compiled.domain) + "\n\n")
+        kind = "macros only" if args.only_macros else "macros added"
+        form = "multi-shot" if args.incremental else "one-shot"
+        n = len(compiled.compositions)
+        sys.stdout.write(f"wrote {args.out}: {n} macro{'s' if n != 1 else ''}, {kind}, {form}\n")
+    return 0
