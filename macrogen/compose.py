@@ -305,6 +305,7 @@ class _Composer:
         self.aux: dict[str, Signature] = {}
         self.stage_defined: set[tuple[str, int, int]] = set()
         self.params: tuple[str, ...] = ()
+        self.counter = 0
 
     # -- bindings -----------------------------------------------------------------------------
 
@@ -447,6 +448,12 @@ class _Composer:
         constraints: list[LocalConstraint] = []
         for b in steps:
             self._preconditions(b, static, pre, pre_neg, extra, constraints)
+            # what earlier steps require (X != Y) is known when regressing later ones
+            self.static_diseq |= {
+                frozenset((str(c.left), str(c.right)))
+                for c in extra
+                if isinstance(c, Cmp) and c.op == "!="
+            }
             for c in b.schema.constraints:
                 constraints.append(self._local(c, b))
         for p in pre:
@@ -1004,15 +1011,50 @@ class _Composer:
                     continue
                 if d.condition and self._reads_changed(d.condition, b.index):
                     return None, [], []
-                readded = any(
-                    _meet(d.atom.args, a.atom.args) == [] and not a.condition
-                    for lb in later
-                    for a in lb.schema.add
-                    if _same_pred(a.atom, d.atom)
-                )
-                if not readded:
-                    deletes.append(d)
+                kept = self._delete_minus_adds(d, later)
+                if kept is None:
+                    return None, [], []
+                if kept is not False:
+                    deletes.append(kept)
         return adds, conditional, deletes
+
+    def _delete_minus_adds(self, d: Effect, later: list[_Bound]) -> Effect | bool | None:
+        """``del(ri) \\ add(rj)``: the delete less what later steps add back. ``False`` when
+        it is all added back, ``None`` when a conditional add may meet it.
+
+        Under ASP's reading an atom both deleted and added ends true, so keeping more of the
+        delete would do no harm there; but an encoding that deletes by strong negation
+        (``-f(..,T+1)``) cannot derive ``f`` and ``-f`` at once, so the macro's deletes must
+        leave out exactly what it adds back. A wildcard meeting an added atom becomes a
+        variable that differs from it: ``in_centre(_)`` less ``in_centre(J)`` is
+        ``in_centre(D) : D != J``."""
+        atom, cond = d.atom, list(d.condition)
+        for lb in later:
+            for a in (*lb.schema.add, *lb.schema.conditional):
+                if not _same_pred(a.atom, atom):
+                    continue
+                m = _meet(atom.args, a.atom.args)
+                if m is None or self._known_different(m):
+                    continue
+                if a.condition:
+                    return None
+                if atom.args == a.atom.args:
+                    return False  # added back exactly
+                args = list(atom.args)
+                for i, x in enumerate(args):
+                    if x == WILD:
+                        args[i] = Var(f"D{i + 1}_{self._next_fresh()}")
+                atom = Atom(atom.pred, tuple(args), atom.neg)
+                eqs = _meet(atom.args, a.atom.args)
+                assert eqs
+                cond.append(_differ(eqs))
+        if atom == d.atom:
+            return d
+        return Effect(atom, tuple(cond), d.location, d.via)
+
+    def _next_fresh(self) -> int:
+        self.counter += 1
+        return self.counter
 
     def _state_reading(self, b: BodyLit) -> bool:
         return bool(self._state_atoms(b))

@@ -231,19 +231,16 @@ class _Writer:
         n = len(head_args)
         fresh = [Var(f"D{i + 1}_") for i in range(n)]
         args = tuple(fresh[i] if a == WILD else a for i, a in enumerate(e.atom.args))
-        body: list[BodyLit] = [Lit(sec.atom)]
-        if any(a == WILD for a in e.atom.args):
-            # a quantified delete: only atoms that hold need stopping
-            body.append(Lit(self.d.timed(Atom(e.atom.pred, args), T)))
+        # only atoms that hold need stopping: the fluent itself binds what the delete leaves
+        # open (a quantified delete's wildcards, a variable that differs from an added atom)
+        body: list[BodyLit] = [Lit(sec.atom), Lit(self.d.timed(Atom(e.atom.pred, args), T))]
         body.extend(self._timed(c) for c in e.condition)
         defining = Rule(Atom(name, (*args, T)), tuple(body))
         return Lit(Atom(name, (*head_args, T)), NOT), [defining]
 
     def _strongneg_rule(self, sec: _Section, e: Effect) -> Rule:
         args = tuple(Var(f"D{i + 1}_") if a == WILD else a for i, a in enumerate(e.atom.args))
-        body: list[BodyLit] = [Lit(sec.atom)]
-        if any(a == WILD for a in e.atom.args):
-            body.append(Lit(self.d.timed(Atom(e.atom.pred, args), T)))
+        body: list[BodyLit] = [Lit(sec.atom), Lit(self.d.timed(Atom(e.atom.pred, args), T))]
         body.extend(self._timed(c) for c in e.condition)
         head = self.d.timed(Atom(e.atom.pred, args, neg=True), T1)
         return Rule(head, tuple(body))

@@ -545,6 +545,8 @@ class Domain:
     time_positions: tuple[tuple[str, int, int], ...] = ()
     # auxiliaries derived from the state within a step (`blocked(L,T)`), as name/arity
     derived: tuple[Signature, ...] = ()
+    # the unary predicate of the time steps (`time/1`), when the encoding has one
+    time_pred: str | None = None
 
     def action(self, name: str) -> ActionSchema | None:
         for a in self.actions:

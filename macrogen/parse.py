@@ -196,6 +196,7 @@ class _Reader:
             time_var=TIME,
             time_positions=tuple(sorted((n, a, i) for (n, a), i in tm.positions.items())),
             derived=tuple(Signature(n, a) for n, a in derived),
+            time_pred=tm.time_pred,
         )
 
     def _first_location(self) -> SourceLocation:

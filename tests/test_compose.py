@@ -1,0 +1,441 @@
+"""The composer: the published macros, ASP's reading of effects, refusals, and properties
+checked against the tests' own interpreter (tests/strips.py) and against clingo."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import clingo
+import pytest
+import strips
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from macrogen.compose import compose_all
+from macrogen.emit import emit
+from macrogen.errors import CompositionError, SpecError
+from macrogen.model import NOT, Atom, Cmp, Lit, Num, Sym, Var
+from macrogen.parse import load_domain, read_domain_text
+from macrogen.spec import parse_spec
+
+ROOT = Path(__file__).resolve().parent.parent
+SAES = str(ROOT / "encodings/base/saes.lp")
+PAPER = ROOT / "encodings/macros/paper.macros"
+
+
+def _compose(domain, text):  # type: ignore[no-untyped-def]
+    return compose_all(domain, parse_spec(text, "test.macros"))
+
+
+@pytest.fixture(scope="module")
+def saes():  # type: ignore[no-untyped-def]
+    return load_domain([SAES])
+
+
+def strs(items) -> list[str]:  # type: ignore[no-untyped-def]
+    return [str(x) for x in items]
+
+
+# ---------------------------------------------------------------------------------------------
+# the published macros, by the formulas
+
+
+def test_take_change_release_follows_the_formulas(saes) -> None:  # type: ignore[no-untyped-def]
+    (c,) = _compose(
+        saes,
+        "macro tcr(L1,L2,J,A1,A2,G1,G2) = take_links_to_move(L1,L2,J,G1,G2) ; "
+        "changeAngle(L1,L2,J,A1,A2,G1,G2) ; release_links(L1,L2,J,G1,G2).",
+    )
+    a = c.macro.schema
+    # pre = pre(take) ∪ (pre(change) \ add(take)) ∪ (pre(release) \ add(take;change))
+    assert set(strs(a.pre)) == {"in_centre(J)", "free(G1)", "free(G2)", "hasAngle(L1,A2)"}
+    assert set(strs(a.pre_neg)) == {"in_hand(L1)", "in_hand(L2)"}
+    # add: what take adds is deleted again by release; free comes back with release
+    assert set(strs(a.add)) == {"free(G1)", "free(G2)", "hasAngle(L1,A1)"}
+    assert len(a.conditional) == 1 and "far_side" in str(a.conditional[0])
+    # del = (del(take) \ add(release)) ∪ del(change) ∪ del(release): free is added back
+    dels = set(strs(a.delete))
+    assert "free(G1)" not in dels and "free(G2)" not in dels
+    assert {"grasped(G1,L1)", "in_hand(L1)", "hasAngle(L1,_)"} <= dels
+    assert c.rules == ()  # nothing needed an intermediate state
+
+
+def test_link_to_central_take_infers_its_bindings(saes) -> None:  # type: ignore[no-untyped-def]
+    (c,) = _compose(saes, "macro ltct = move_link_to_central ; take_links_to_move.")
+    take = c.macro.steps[1]
+    move = c.macro.steps[0]
+    assert take.action == "take_links_to_move"
+    assert take.args[2] == move.args[1]  # the joint, by the causal link in_centre(J)
+    assert any("adds in_centre" in n for n in c.macro.notes)
+    a = c.macro.schema
+    assert "in_centre(J)" not in strs(a.pre)  # achieved by the move
+    assert "in_centre(J)" in strs(a.pre_neg)  # the move still needs it false
+    assert "in_centre(_)" in strs(a.delete) and "in_centre(J)" in strs(a.add)
+
+
+def test_take_take_needs_other_grippers(saes) -> None:  # type: ignore[no-untyped-def]
+    (c,) = _compose(
+        saes,
+        "macro tt = take_links_to_move(L1,L2,J,G1,G2) ; take_links_to_move(L3,L4,J,G3,G4).",
+    )
+    static = strs(c.macro.schema.static)
+    for x, y in itertools.product(("G3", "G4"), ("G1", "G2")):
+        assert f"{x} != {y}" in static
+
+
+def test_paper_macros_compose(saes) -> None:  # type: ignore[no-untyped-def]
+    comps = compose_all(saes, parse_spec(PAPER.read_text(), str(PAPER)))
+    assert [c.macro.name for c in comps] == [
+        "linkToCentralTake",
+        "changeAngle_release",
+        "take_changeAngle_release",
+    ]
+
+
+# ---------------------------------------------------------------------------------------------
+# ASP's reading: an atom both added and deleted ends true
+
+CORNER = """
+obj(1..2).
+{ a(X,T) } :- obj(X), time(T), T < timemax, s(X,T).
+p(X,T+1) :- a(X,T).
+{ b(Y,T) } :- obj(Y), time(T), T < timemax, s(Y,T).
+p(Y,T+1) :- b(Y,T).
+p(X,T+1) :- p(X,T), time(T), T < timemax, not b(_,T).
+s(X,T+1) :- s(X,T), time(T), T < timemax.
+"""
+
+
+def test_an_atom_added_and_deleted_by_the_last_step_ends_true() -> None:
+    # b adds p(Y) and deletes every p: after a(X) ; b(Y), p(Y) holds and p(X) does not
+    # (unless X = Y). The formula add = (add_a \\ del_b) ∪ add_b keeps p(Y); the PDDL
+    # variant (add_a ∪ add_b) \\ del_b would lose it.
+    domain = read_domain_text(CORNER, "corner.lp")
+    (c,) = _compose(domain, "macro ab = a(X) ; b(Y).")
+    adds = strs(c.macro.schema.add)
+    assert adds == ["p(Y)"]
+    assert "p(_)" in strs(c.macro.schema.delete)
+    successors = _clingo_successors(CORNER, c, {("s", (1,)), ("s", (2,))}, "ab", ("X", "Y"))
+    assert successors[(1, 2)] == {("p", (2,)), ("s", (1,)), ("s", (2,))}
+    assert successors[(1, 1)] == {("p", (1,)), ("s", (1,)), ("s", (2,))}
+
+
+# ---------------------------------------------------------------------------------------------
+# refusals and spec errors
+
+
+@pytest.mark.parametrize(
+    ("spec", "message"),
+    [
+        (
+            "macro m = take_links_to_move(L1,L2,J,G1,G2) ; take_links_to_move(L1,L2,J,G1,G2).",
+            "never apply: step 2 (take_links_to_move) needs free(G1), which step 1",
+        ),
+        (
+            "macro m = move_link_to_central(L,J,G) ; move_link_to_central(L2,J,G2).",
+            "needs in_centre(J) to be false, which step 1 (move_link_to_central) makes true",
+        ),
+        ("macro m = take_links_to_move(L,L,J,G1,G2).", "two arguments that must differ"),
+    ],
+)
+def test_a_macro_that_can_never_apply_is_refused(saes, spec: str, message: str) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(CompositionError) as err:
+        _compose(saes, spec)
+    assert message in str(err.value)
+    assert str(err.value).startswith("test.macros:1:1:")
+
+
+@pytest.mark.parametrize(
+    ("spec", "message"),
+    [
+        (
+            "macro m = take_link_to_move ; release_links.",
+            "test.macros:1:11: unknown action 'take_link_to_move' "
+            "(did you mean 'take_links_to_move'?)",
+        ),
+        (
+            "macro m = release_links(L1,L2,J).",
+            "test.macros:1:11: release_links takes 5 arguments (L1,L2,J,G1,G2), not 3",
+        ),
+        ("macro m(A) = release_links(L1,L2,J,G1,G2).", "are used by its steps but not among"),
+        ("macro m = n.\nmacro n = m.", "is cyclic"),
+        ("macro release_links = take_links_to_move.", "has the name of an action"),
+    ],
+)
+def test_spec_errors_name_the_place(saes, spec: str, message: str) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(SpecError) as err:
+        _compose(saes, spec)
+    assert message in str(err.value)
+
+
+GRIPPER = """
+{ pick(B,R,H,T) } :- ball(B), room(R), hand(H), time(T), T < timemax, at_ball(B,R,T), at_robby(R,T).
+{ go(R1,R2,T) } :- room(R1), room(R2), R1 != R2, time(T), T < timemax, at_robby(R1,T).
+carry(B,H,T+1) :- pick(B,_,H,T).
+at_robby(R2,T+1) :- go(_,R2,T).
+at_ball(B,R,T+1) :- at_ball(B,R,T), time(T), T < timemax, not pick(B,R,_,T).
+at_robby(R,T+1) :- at_robby(R,T), time(T), T < timemax, not go(R,_,T).
+carry(B,H,T+1) :- carry(B,H,T), time(T), T < timemax.
+"""
+
+
+def test_a_variable_typed_two_ways_is_a_spec_error() -> None:
+    domain = read_domain_text(GRIPPER, "gripper.lp")
+    with pytest.raises(SpecError) as err:
+        _compose(domain, "macro m = pick(B,R,H) ; go(B,R2).")
+    assert str(err.value) == "test.macros:1:25: macro 'm': B is a ball in pick and a room in go"
+
+
+def test_nested_macros_expand_in_place(saes) -> None:  # type: ignore[no-untyped-def]
+    comps = _compose(
+        saes,
+        "macro ct = changeAngle(L1,L2,J,A1,A2,G1,G2) ; release_links(L1,L2,J,G1,G2).\n"
+        "macro tct = take_links_to_move(L1,L2,J,G1,G2) ; ct.",
+    )
+    assert [s.action for s in comps[1].macro.steps] == [
+        "take_links_to_move",
+        "changeAngle",
+        "release_links",
+    ]
+
+
+# ---------------------------------------------------------------------------------------------
+# properties: the macro is its sequence
+
+
+def _macro_as_act(comp):  # type: ignore[no-untyped-def]
+    """The macro schema applied by a small interpreter of its own (pre, pre not, statics as
+    disequalities, adds and deletes under disequality conditions)."""
+    return comp.macro.schema
+
+
+def _term_value(t, binding):  # type: ignore[no-untyped-def]
+    if isinstance(t, Var):
+        return "_" if t.is_wild else binding[t.name]
+    if isinstance(t, Num):
+        return t.value
+    raise AssertionError(f"unexpected term {t}")
+
+
+def _holds(c, binding) -> bool:  # type: ignore[no-untyped-def]
+    from macrogen.model import Fn
+
+    if isinstance(c, Lit):  # the only static of the random domains: obj/1
+        assert c.atom.pred == "obj", c
+        inside = _term_value(c.atom.args[0], binding) in strips.OBJECTS
+        return inside if c.sign == 0 else not inside
+
+    def val(t):  # type: ignore[no-untyped-def]
+        if isinstance(t, Fn) and t.name == "":
+            return tuple(val(a) for a in t.args)
+        return _term_value(t, binding)
+
+    left, right = val(c.left), val(c.right)
+    return {"!=": left != right, "=": left == right}[c.op]
+
+
+def _apply_schema(schema, binding, state):  # type: ignore[no-untyped-def]
+    for s in schema.static:
+        if isinstance(s, Cmp):
+            if not _holds(s, binding):
+                return None
+        elif isinstance(s, Lit) and s.atom.pred == "obj":
+            continue
+        else:
+            raise AssertionError(f"unexpected static {s}")
+    for p in schema.pre:
+        if (p.pred, tuple(_term_value(a, binding) for a in p.args)) not in state:
+            return None
+    for p in schema.pre_neg:
+        if (p.pred, tuple(_term_value(a, binding) for a in p.args)) in state:
+            return None
+    deleted = set()
+    for d in schema.delete:
+        for atom in state:
+            if atom[0] != d.atom.pred:
+                continue
+            local = dict(binding)
+            ok = True
+            for t, v in zip(d.atom.args, atom[1], strict=True):
+                if isinstance(t, Var) and not t.is_wild and t.name not in binding:
+                    local[t.name] = v
+                elif _term_value(t, local) not in ("_", v):
+                    ok = False
+            if ok and all(_holds(c, local) for c in d.condition):
+                deleted.add(atom)
+    added = set()
+    for e in schema.add:
+        if all(_holds(c, binding) for c in e.condition):
+            added.add((e.atom.pred, tuple(_term_value(a, binding) for a in e.atom.args)))
+    return frozenset((state - deleted) | added)
+
+
+def _sequence(dom, comp):  # type: ignore[no-untyped-def]
+    def arg(t):  # type: ignore[no-untyped-def]
+        return t.name if isinstance(t, Var) else t.value
+
+    return [(s.action, tuple(arg(a) for a in s.args)) for s in comp.macro.steps]
+
+
+def _tier_one(comp) -> bool:  # type: ignore[no-untyped-def]
+    a = comp.macro.schema
+    return not comp.rules and not a.constraints and not a.conditional
+
+
+@settings(
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+)
+@given(data=st.data())
+def test_macro_schema_equals_its_steps_on_random_states(data: st.DataObject) -> None:
+    dom = data.draw(strips.domain())
+    steps = data.draw(strips.macro_steps(dom, data.draw(st.integers(2, 3))))
+    domain = read_domain_text(strips.render(dom), "random.lp")
+    spec = "macro m = " + " ; ".join(f"{a}({','.join(map(str, args))})" for a, args in steps) + "."
+    try:
+        (comp,) = _compose(domain, spec)
+    except CompositionError:
+        # refused: then no binding may make the sequence applicable anywhere
+        for binding in strips.bindings(
+            sorted({x for _, a in steps for x in a if isinstance(x, str)})
+        ):
+            for s in (data.draw(strips.state()),):
+                assert strips.run_sequence(dom, steps, binding, s) is None
+        return
+    assume(_tier_one(comp))
+    names = comp.macro.schema.params
+    for _ in range(3):
+        state = data.draw(strips.state())
+        for binding in strips.bindings(names):
+            want = strips.run_sequence(dom, _sequence(dom, comp), binding, state)
+            got = _apply_schema(comp.macro.schema, binding, state)
+            assert got == want, (spec, binding, sorted(state))
+
+
+@settings(
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+)
+@given(data=st.data())
+def test_composition_is_associative(data: st.DataObject) -> None:
+    """(a;b);c, a;(b;c) and a;b;c reach the same successors from random states (clingo on
+    the emitted encodings): the two-step macro is composed first and then used as an
+    action of the domain."""
+    from dataclasses import replace
+
+    dom = data.draw(strips.domain(plain=True))
+    steps = data.draw(strips.macro_steps(dom, 3))
+    text = strips.render(dom)
+    domain = read_domain_text(text, "base.lp")
+
+    def spec(part):  # type: ignore[no-untyped-def]
+        return " ; ".join(f"{a}({','.join(map(str, args))})" for a, args in part)
+
+    try:
+        (left,) = _compose(domain, f"macro ab = {spec(steps[:2])}.")
+        (right,) = _compose(domain, f"macro bc = {spec(steps[1:])}.")
+    except CompositionError:
+        assume(False)
+        return
+    # a macro used as an action brings only its schema, not the rules of its own
+    # intermediate states: nest the ones that need none
+    assume(not left.rules and not right.rules)
+    d_left = replace(domain, actions=(*domain.actions, left.macro.schema))
+    d_right = replace(domain, actions=(*domain.actions, right.macro.schema))
+    lvars = ",".join(left.macro.schema.params)
+    rvars = ",".join(right.macro.schema.params)
+    state = data.draw(strips.state())
+    results = []
+    for dom_, text_ in (
+        (domain, f"macro m = {spec(steps)}."),
+        (d_left, f"macro m = ab({lvars}) ; {spec(steps[2:])}."),
+        (d_right, f"macro m = {spec(steps[:1])} ; bc({rvars})."),
+    ):
+        try:
+            (comp,) = _compose(dom_, text_)
+        except CompositionError:
+            results.append({})  # refused: it can never apply, so it has no successors
+            continue
+        results.append(_clingo_successors(text, comp, state, "m", comp.macro.schema.params, dom_))
+    assert results[1] == results[0]
+    assert results[2] == results[0]
+
+
+def _show_at_one(f: str, k: int) -> str:
+    xs = ",".join([*(f"A{i}" for i in range(k)), "1"])
+    return f"#show {f}({xs}) : {f}({xs}).\n"
+
+
+def _clingo_successors(base_text, comp, state, name, params, domain=None):  # type: ignore[no-untyped-def]
+    """Successors of ``state`` by one step of macro ``name`` in the emitted encoding, by
+    clingo: {macro arguments: successor state}."""
+    domain = domain or read_domain_text(base_text, "base.lp")
+    text = emit(domain, [comp], sources={"base.lp": base_text})
+    facts = "".join(f"{f}({','.join(map(str, args))},0). " for f, args in state)
+    # no simple action at the step (a macro used as an action of `domain` is not in the text)
+    base_actions = read_domain_text(base_text, "base.lp").actions
+    others = "".join(
+        f":- {a.name}({','.join(['_' for _ in a.params] + ['0'])}). " for a in base_actions
+    )
+    n = len(params)
+    vs = ",".join(f"V{i}" for i in range(n))
+    ctl = clingo.Control(["-c", "timemax=1", "--models=0", "--project=show", "--warn=none"])
+    ctl.add("base", [], text + "time(0..timemax). " + facts + others)
+    ctl.add(
+        "base",
+        [],
+        f":- #count{{ {vs or '1'} : {name}({','.join([*vs.split(',')[:n], '0'])}) }} != 1.\n"
+        f"#show.\n#show {name}/{n + 1}.\n"
+        + "".join(_show_at_one(f.name, f.arity - 1) for f in domain.fluents),
+    )
+    ctl.ground([("base", [])])
+    out: dict[tuple, frozenset] = {}  # type: ignore[type-arg]
+    with ctl.solve(yield_=True) as handle:  # type: ignore[union-attr]
+        for model in handle:
+            args = None
+            succ = set()
+            for sym in model.symbols(shown=True):
+                values = tuple(a.number for a in sym.arguments[:-1])
+                if sym.name == name:
+                    args = values
+                else:
+                    succ.add((sym.name, values))
+            assert args is not None and args not in out
+            out[args] = frozenset(succ)
+    return out
+
+
+@settings(deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_emitted_macro_equals_its_steps_under_clingo(data: st.DataObject) -> None:
+    """All of the composer (intermediate states included) and the emitter, against the
+    tests' own interpreter: every successor clingo finds for the macro is one the sequence
+    reaches with the same arguments, and the other way round."""
+    dom = data.draw(strips.domain())
+    steps = data.draw(strips.macro_steps(dom, data.draw(st.integers(2, 3))))
+    text = strips.render(dom)
+    domain = read_domain_text(text, "base.lp")
+    spec = "macro m = " + " ; ".join(f"{a}({','.join(map(str, args))})" for a, args in steps) + "."
+    state = data.draw(strips.state())
+    try:
+        (comp,) = _compose(domain, spec)
+    except CompositionError:
+        # refusing is sound: the sequence applies nowhere, whatever the arguments
+        names = sorted({x for _, a in steps for x in a if isinstance(x, str)})
+        for binding in strips.bindings(names):
+            assert strips.run_sequence(dom, steps, binding, state) is None, spec
+        return
+    params = comp.macro.schema.params
+    got = _clingo_successors(text, comp, state, "m", params)
+    want = {}
+    for binding in strips.bindings(params):
+        result = strips.run_sequence(dom, _sequence(dom, comp), binding, state)
+        if result is not None:
+            want[tuple(binding[p] for p in params)] = result
+    assert got == want, spec
+
+
+# ---------------------------------------------------------------------------------------------
+# unused names kept out of the way of ruff
+_ = (Atom, Lit, NOT, Sym)
