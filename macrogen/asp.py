@@ -40,6 +40,7 @@ from macrogen.model import (
     Term,
     UnOp,
     Var,
+    simplify,
 )
 
 __all__ = [
@@ -116,6 +117,12 @@ class SourceStatement:
     value: Term | None = None  # for #const: its value
     params: tuple[str, ...] = ()  # for #program: its parameters
     external: Atom | None = None  # for #external
+    # for a raw rule: what the model could not represent, and the predicates (name, arity) of
+    # its atoms, so that the reader can tell whether it touches the time-indexed part
+    unsupported: str = ""
+    predicates: tuple[tuple[str, int], ...] = ()
+    # for a raw rule with pools: the rules it stands for, when the model represents them
+    alternatives: tuple[Rule, ...] = ()
 
 
 @dataclass
@@ -141,9 +148,54 @@ def parse_program(paths: Iterable[str]) -> Parsed:
     return parse_sources([(str(p), read_text(p, "encoding")) for p in paths])
 
 
+def _check_characters(name: str, text: str) -> None:
+    """Refuse a character outside ASCII in the program text proper (strings and comments may
+    hold any): clingo reports it with a message cut inside the character's UTF-8 bytes, which
+    its Python binding cannot decode, and the process aborts."""
+    i, n = 0, len(text)
+    line, start = 1, 0  # line number and the index where it starts
+    while i < n:
+        c = text[i]
+        if c == "\n":
+            line, start = line + 1, i + 1
+        elif c == "%":
+            if text.startswith("%*", i):
+                end, depth = i + 2, 1  # block comments nest
+                while depth and end < n:
+                    if text.startswith("%*", end):
+                        depth, end = depth + 1, end + 2
+                    elif text.startswith("*%", end):
+                        depth, end = depth - 1, end + 2
+                    else:
+                        end += 1
+            else:
+                end = text.find("\n", i)
+                end = n if end < 0 else end
+            line += text.count("\n", i, end)
+            nl = text.rfind("\n", i, end)
+            start = start if nl < 0 else nl + 1
+            i = end
+            continue
+        elif c == '"':
+            j = i + 1
+            while j < n and text[j] != '"' and text[j] != "\n":
+                j += 2 if text[j] == "\\" else 1
+            i = min(j + 1, n)
+            continue
+        elif ord(c) > 127:
+            raise EncodingSyntaxError(
+                f"unexpected character {c!r}: outside strings and comments a clingo program "
+                "is ASCII",
+                SourceLocation(name, line, i - start + 1),
+            )
+        i += 1
+
+
 def _parse_one(name: str, text: str, parsed: Parsed) -> None:
+    _check_characters(name, text)
     messages: list[str] = []
-    lines = text.splitlines(keepends=True)
+    lines = text.encode("utf-8").split(b"\n")
+    lines = [ln + b"\n" for ln in lines[:-1]] + lines[-1:]
     program: list[tuple[str, tuple[str, ...]]] = [("base", ())]
 
     def on_statement(stm: A.AST) -> None:
@@ -186,18 +238,21 @@ def _syntax_error(name: str, messages: list[str]) -> EncodingSyntaxError:
     return EncodingSyntaxError(first.splitlines()[0], SourceLocation(name))
 
 
-def _slice(lines: list[str], loc: A.Location) -> str:
+def _slice(lines: list[bytes], loc: A.Location) -> str:
+    """The text between two clingo positions (clingo counts columns in bytes)."""
     b, e = loc.begin, loc.end
     if b.line == e.line:
-        return lines[b.line - 1][b.column - 1 : e.column - 1]
-    parts = [lines[b.line - 1][b.column - 1 :]]
-    parts.extend(lines[b.line : e.line - 1])
-    parts.append(lines[e.line - 1][: e.column - 1])
-    return "".join(parts)
+        part = lines[b.line - 1][b.column - 1 : e.column - 1]
+    else:
+        parts = [lines[b.line - 1][b.column - 1 :]]
+        parts.extend(lines[b.line : e.line - 1])
+        parts.append(lines[e.line - 1][: e.column - 1])
+        part = b"".join(parts)
+    return part.decode("utf-8", errors="replace")
 
 
 def _statement(
-    stm: A.AST, lines: list[str], program: list[tuple[str, tuple[str, ...]]]
+    stm: A.AST, lines: list[bytes], program: list[tuple[str, tuple[str, ...]]]
 ) -> SourceStatement:
     loc = location_of(stm.location)
     text = _slice(lines, stm.location) if stm.location.begin.line > 0 else str(stm)
@@ -210,8 +265,17 @@ def _statement(
     if t == A.ASTType.Rule:
         try:
             return SourceStatement("rule", text, loc, part, rule=rule_from_ast(stm, loc))
-        except Unsupported:
-            return SourceStatement("rule", text, loc, part, raw=True)
+        except Unsupported as what:
+            return SourceStatement(
+                "rule",
+                text,
+                loc,
+                part,
+                raw=True,
+                unsupported=str(what),
+                predicates=tuple(sorted(_predicates(stm))),
+                alternatives=_unpooled(stm, loc),
+            )
     if t == A.ASTType.Definition:
         try:
             value = term_from_ast(stm.value)
@@ -228,7 +292,50 @@ def _statement(
         return SourceStatement("external", text, loc, part, external=atom)
     if t == A.ASTType.Defined:
         return SourceStatement("defined", text, loc, part)
-    return SourceStatement("other", text, loc, part, raw=True)
+    return SourceStatement(
+        "other", text, loc, part, raw=True, predicates=tuple(sorted(_predicates(stm)))
+    )
+
+
+def _unpooled(stm: A.AST, loc: SourceLocation) -> tuple[Rule, ...]:
+    """The rules a rule with pools stands for (``p(a;b)``: ``p(a)`` and ``p(b)``), or ``()``
+    when it has none or one of them is beyond the model too."""
+    parts = stm.unpool()
+    if len(parts) < 2:
+        return ()
+    try:
+        return tuple(rule_from_ast(p, loc) for p in parts)
+    except Unsupported:
+        return ()
+
+
+def _predicates(node: object) -> set[tuple[str, int]]:
+    """Name and arity of every atom in a clingo AST (pools and strong negation looked into)."""
+    out: set[tuple[str, int]] = set()
+
+    def symbol(t: A.AST) -> None:
+        if t.ast_type == A.ASTType.Pool:
+            for x in t.arguments:
+                symbol(x)
+        elif t.ast_type == A.ASTType.UnaryOperation:
+            symbol(t.argument)
+        elif t.ast_type == A.ASTType.Function:
+            out.add((t.name, len(t.arguments)))
+        elif t.ast_type == A.ASTType.SymbolicTerm and t.symbol.type == clingo.SymbolType.Function:
+            out.add((t.symbol.name, len(t.symbol.arguments)))
+
+    def walk(n: object) -> None:
+        if isinstance(n, A.AST):
+            if n.ast_type in (A.ASTType.SymbolicAtom, A.ASTType.TheoryAtom):
+                symbol(n.symbol if n.ast_type == A.ASTType.SymbolicAtom else n.term)
+            for k in n.child_keys:
+                walk(getattr(n, k))
+        elif isinstance(n, Iterable) and not isinstance(n, str):
+            for x in n:
+                walk(x)
+
+    walk(node)
+    return out
 
 
 # ---------------------------------------------------------------------------------------------
@@ -243,19 +350,34 @@ def term_from_ast(node: A.AST) -> Term:
         return _symbol(node.symbol)
     if t == A.ASTType.Function:
         if node.external:
-            raise Unsupported("external function")
+            raise Unsupported("an external function (@f)")
         return Fn(node.name, tuple(term_from_ast(a) for a in node.arguments))
     if t == A.ASTType.BinaryOperation:
         return BinOp(_BIN[node.operator_type], term_from_ast(node.left), term_from_ast(node.right))
     if t == A.ASTType.UnaryOperation:
         arg = term_from_ast(node.argument)
         op = _UN[node.operator_type]
-        if op == "-" and isinstance(arg, Num):
+        # a negative number is written -1; --1 stays what it is, so that printing round-trips
+        if op == "-" and isinstance(arg, Num) and node.argument.ast_type == A.ASTType.SymbolicTerm:
             return Num(-arg.value)
         return UnOp(op, arg)
     if t == A.ASTType.Interval:
         return Interval(term_from_ast(node.left), term_from_ast(node.right))
-    raise Unsupported(str(t))
+    raise Unsupported(_construct(t))
+
+
+_CONSTRUCTS = {
+    A.ASTType.Pool: "a pool (;)",
+    A.ASTType.Disjunction: "a disjunctive head",
+    A.ASTType.HeadAggregate: "an aggregate in a head (#count, #sum)",
+    A.ASTType.TheoryAtom: "a theory atom",
+    A.ASTType.BooleanConstant: "#true or #false",
+}
+
+
+def _construct(t: A.ASTType, what: str = "the construct") -> str:
+    """A name for the user of a construct the model does not represent."""
+    return _CONSTRUCTS.get(t, f"{what} {str(t).rsplit('.', 1)[-1]}")
 
 
 def _symbol(sym: clingo.Symbol) -> Term:
@@ -265,11 +387,11 @@ def _symbol(sym: clingo.Symbol) -> Term:
         return Str(sym.string)
     if sym.type == clingo.SymbolType.Function:
         if sym.negative:
-            raise Unsupported("negative symbol")
+            raise Unsupported("a negative constant")
         if not sym.arguments:
             return Sym(sym.name)
         return Fn(sym.name, tuple(_symbol(a) for a in sym.arguments))
-    raise Unsupported(f"symbol {sym}")  # #inf / #sup
+    raise Unsupported("#inf or #sup")
 
 
 def _atom(node: A.AST) -> Atom:
@@ -284,7 +406,7 @@ def _atom(node: A.AST) -> Atom:
         if sym.type == clingo.SymbolType.Function:
             args = tuple(_symbol(a) for a in sym.arguments)
             return Atom(sym.name, args, neg or sym.negative)
-    raise Unsupported(f"atom {node}")
+    raise Unsupported(_construct(node.ast_type, "the atom"))
 
 
 def _literal(node: A.AST) -> Lit | Cmp:
@@ -294,7 +416,7 @@ def _literal(node: A.AST) -> Lit | Cmp:
         return Lit(_atom(atom.symbol), sign)
     if atom.ast_type == A.ASTType.Comparison:
         if len(atom.guards) != 1:
-            raise Unsupported("chained comparison")
+            raise Unsupported("a chained comparison (a < X < b)")
         guard = atom.guards[0]
         cmp = Cmp(_CMP[guard.comparison], term_from_ast(atom.term), term_from_ast(guard.term))
         if sign == NOT:
@@ -302,7 +424,7 @@ def _literal(node: A.AST) -> Lit | Cmp:
         if sign == NOTNOT:
             return cmp
         return cmp
-    raise Unsupported(str(atom.ast_type))
+    raise Unsupported(_construct(atom.ast_type))
 
 
 def _condition(nodes: Iterable[A.AST]) -> tuple[Lit | Cmp, ...]:
@@ -326,7 +448,7 @@ def _body_literal(node: A.AST) -> BodyLit:
     if node.ast_type == A.ASTType.ConditionalLiteral:
         return CondLit(_plain_lit(node.literal), _condition(node.condition))
     if node.ast_type != A.ASTType.Literal:
-        raise Unsupported(str(node.ast_type))
+        raise Unsupported(_construct(node.ast_type))
     atom = node.atom
     sign = _SIGN[node.sign]
     if atom.ast_type == A.ASTType.BodyAggregate:
@@ -349,14 +471,14 @@ def _body_literal(node: A.AST) -> BodyLit:
             "", elements_c, _guard_left(atom.left_guard), _guard_right(atom.right_guard), sign
         )
     if atom.ast_type == A.ASTType.BooleanConstant:
-        raise Unsupported("boolean constant")
+        raise Unsupported("#true or #false in a body")
     return _literal(node)
 
 
 def _plain_lit(node: A.AST) -> Lit:
     lit = _literal(node)
     if not isinstance(lit, Lit):
-        raise Unsupported("comparison as conditional literal")
+        raise Unsupported("a comparison as a conditional literal")
     return lit
 
 
@@ -368,7 +490,7 @@ def rule_from_ast(stm: A.AST, loc: SourceLocation) -> Rule:
             return Rule(None, body, loc)
         lit = _literal(head)
         if not isinstance(lit, Lit) or lit.sign != POS:
-            raise Unsupported("head literal")
+            raise Unsupported("a negated head")
         return Rule(lit.atom, body, loc)
     if head.ast_type == A.ASTType.Aggregate:
         elements = tuple(
@@ -376,7 +498,7 @@ def rule_from_ast(stm: A.AST, loc: SourceLocation) -> Rule:
         )
         lower, upper = _choice_bounds(head.left_guard, head.right_guard)
         return Rule(Choice(elements, lower, upper), body, loc)
-    raise Unsupported(str(head.ast_type))
+    raise Unsupported(_construct(head.ast_type))
 
 
 def _choice_bounds(left: A.AST | None, right: A.AST | None) -> tuple[Term | None, Term | None]:
@@ -393,13 +515,13 @@ def _choice_bounds(left: A.AST | None, right: A.AST | None) -> tuple[Term | None
         if op == "<=":
             lower = bound
         elif op == "<":
-            lower = BinOp("+", bound, Num(1))
+            lower = simplify(BinOp("+", bound, Num(1)))
         elif op == ">=":
             upper = bound
         elif op == ">":
-            upper = BinOp("-", bound, Num(1))
+            upper = simplify(BinOp("-", bound, Num(1)))
         elif op == "=":
             lower = upper = bound
         else:
-            raise Unsupported("choice bound !=")
+            raise Unsupported("a choice bound with !=")
     return lower, upper

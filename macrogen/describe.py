@@ -1,43 +1,101 @@
-"""Schemas as text and as JSON (``macrogen parse``), literals in clingo syntax without time."""
+"""Schemas as text and as JSON (``macrogen parse``), literals in clingo syntax without time.
+
+>>> data = domain_json(load_domain(["encodings/base/saes.lp"]))      # doctest: +SKIP
+>>> data["actions"][1]["del"]                                         # doctest: +SKIP
+['free(G1)', 'free(G2)']
+
+Every literal is written as clingo writes it, without its time argument and with the
+variables of the action's head; a quantified delete has a wildcard (``in_centre(_)``). The
+atoms inside aggregates and conditional literals are shown without their time argument too
+when it is the action's step ``T``; any other time argument (``T+1``) stays.
+"""
 
 from __future__ import annotations
 
 from typing import Any
 
-from macrogen.model import ActionSchema, Atom, Domain, Effect, Lit, LocalConstraint, Rule
+from macrogen.model import (
+    ActionSchema,
+    Agg,
+    AggElem,
+    Atom,
+    BodyLit,
+    Cmp,
+    CondLit,
+    Domain,
+    Effect,
+    Lit,
+    LocalConstraint,
+    Rule,
+    Var,
+)
 
 __all__ = ["action_json", "action_text", "domain_json", "domain_text"]
 
 
-def _effects(effects: tuple[Effect, ...]) -> list[str]:
-    return [str(e) for e in effects]
-
-
 def _atom_of(a: ActionSchema) -> Atom:
-    from macrogen.model import Var
-
     return Atom(a.name, tuple(Var(p) for p in a.params))
+
+
+def _strip_time(atom: Atom, domain: Domain) -> Atom:
+    """``atom`` without its time argument, when it has one and it is the step ``T``."""
+    i = domain.time_index(atom.pred, len(atom.args))
+    if i is None or atom.args[i] != Var(domain.time_var):
+        return atom
+    return Atom(atom.pred, atom.args[:i] + atom.args[i + 1 :], atom.neg)
+
+
+def _lit(x: Lit | Cmp, domain: Domain) -> Lit | Cmp:
+    return Lit(_strip_time(x.atom, domain), x.sign) if isinstance(x, Lit) else x
+
+
+def _inner(b: BodyLit, domain: Domain) -> BodyLit:
+    """Aggregates and conditional literals keep their time arguments in the model; show
+    them without (plain literals of schemas and conditions have none already)."""
+    if isinstance(b, CondLit):
+        lit = _lit(b.lit, domain)
+        assert isinstance(lit, Lit)
+        return CondLit(lit, tuple(_lit(c, domain) for c in b.condition))
+    if isinstance(b, Agg):
+        elements: list[AggElem | CondLit] = []
+        for e in b.elements:
+            if isinstance(e, CondLit):
+                inner = _inner(e, domain)
+                assert isinstance(inner, CondLit)
+                elements.append(inner)
+            else:
+                elements.append(AggElem(e.terms, tuple(_lit(c, domain) for c in e.condition)))
+        return Agg(b.function, tuple(elements), b.left, b.right, b.sign)
+    return b
+
+
+def _effect(e: Effect, domain: Domain) -> str:
+    if not e.condition:
+        return str(e.atom)
+    return f"{e.atom} : {', '.join(str(_inner(c, domain)) for c in e.condition)}"
+
+
+def _effects(effects: tuple[Effect, ...], domain: Domain) -> list[str]:
+    return [_effect(e, domain) for e in effects]
+
+
+def _body(b: BodyLit, domain: Domain) -> str:
+    """A literal of a rule that keeps its time arguments (registries, helpers)."""
+    if isinstance(b, Lit):
+        return str(_lit(b, domain))
+    return str(_inner(b, domain))
 
 
 def _untimed_rule(rule: Rule, domain: Domain, action: ActionSchema) -> str:
     """A registry or helper rule with the action atom back in and time arguments left out."""
     head = rule.head
     text_head = str(_strip_time(head, domain)) if isinstance(head, Atom) else ""
-    body = [str(_atom_of(action))]
-    for b in rule.body:
-        body.append(str(Lit(_strip_time(b.atom, domain), b.sign)) if isinstance(b, Lit) else str(b))
+    body = [str(_atom_of(action)), *(_body(b, domain) for b in rule.body)]
     return f"{text_head} :- {', '.join(body)}."
 
 
-def _strip_time(atom: Atom, domain: Domain) -> Atom:
-    i = domain.time_index(atom.pred, len(atom.args))
-    if i is None:
-        return atom
-    return Atom(atom.pred, atom.args[:i] + atom.args[i + 1 :], atom.neg)
-
-
 def _constraint(c: LocalConstraint, domain: Domain, a: ActionSchema) -> dict[str, Any]:
-    body = ", ".join([str(_atom_of(a)), *(str(b) for b in c.body)])
+    body = ", ".join([str(_atom_of(a)), *(str(_inner(b, domain)) for b in c.body)])
     return {
         "constraint": f":- {body}.",
         "helpers": [_untimed_rule(h, domain, a) for h in c.helpers],
@@ -46,16 +104,17 @@ def _constraint(c: LocalConstraint, domain: Domain, a: ActionSchema) -> dict[str
 
 
 def action_json(a: ActionSchema, domain: Domain) -> dict[str, Any]:
+    """One action as ``macrogen parse --json`` writes it (docs/encoding-conventions.md)."""
     return {
         "name": a.name,
         "params": list(a.params),
         "static": [str(s) for s in a.static],
         "pre": [str(p) for p in a.pre],
         "pre_neg": [str(p) for p in a.pre_neg],
-        "pre_other": [str(p) for p in a.pre_other],
-        "add": _effects(a.add),
-        "del": _effects(a.delete),
-        "conditional": _effects(a.conditional),
+        "pre_other": [str(_inner(p, domain)) for p in a.pre_other],
+        "add": _effects(a.add, domain),
+        "del": _effects(a.delete, domain),
+        "conditional": _effects(a.conditional, domain),
         "constraints": [_constraint(c, domain, a) for c in a.constraints],
         "registry": [_untimed_rule(r, domain, a) for r in a.registry],
         "location": str(a.location) if a.location else None,
@@ -102,9 +161,9 @@ def domain_text(domain: Domain) -> str:
         "fluents      "
         + ", ".join(str(f) for f in domain.fluents)
         + "\nstatics      "
-        + ", ".join(str(s) for s in domain.statics)
+        + (", ".join(str(s) for s in domain.statics) or "-")
         + "\nauxiliaries  "
         + (", ".join(str(x) for x in domain.auxiliaries) or "-")
-        + f"\nhorizon      {domain.horizon}"
+        + f"\nhorizon      {domain.horizon or '-'}"
     )
     return "\n\n".join(parts) + "\n"

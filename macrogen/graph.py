@@ -43,16 +43,21 @@ def dependency_graph(domain: Domain) -> nx.DiGraph:
     return g
 
 
+def _quoted(text: str) -> str:
+    """A DOT string: backslashes (clingo's modulo ``\\``) and quotes escaped."""
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
 def to_dot(g: nx.DiGraph) -> str:
     """The graph in Graphviz DOT: green edges achieve, red ones clobber."""
     lines = ["digraph actions {", "  rankdir=LR;", "  node [shape=box];"]
     for n in g.nodes:
-        lines.append(f'  "{n}";')
+        lines.append(f"  {_quoted(n)};")
     for a, b, data in g.edges(data=True):
         for kind, color in (("achieves", "darkgreen"), ("clobbers", "red3")):
             pairs = data.get(kind, [])
             if pairs:
-                label = "\\n".join(sorted({x for x, _ in pairs}))
-                lines.append(f'  "{a}" -> "{b}" [color={color}, label="{label}"];')
+                label = "\\n".join(_quoted(x)[1:-1] for x in sorted({x for x, _ in pairs}))
+                lines.append(f'  {_quoted(a)} -> {_quoted(b)} [color={color}, label="{label}"];')
     lines.append("}")
     return "\n".join(lines) + "\n"

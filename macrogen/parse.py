@@ -56,10 +56,21 @@ from macrogen.model import (
     Var,
     map_rule,
     map_terms,
+    plus,
     simplify,
     term_vars,
 )
-from macrogen.timing import ACTION, Key, TimeModel, analyse, atoms_of, body_atoms, key, offset_in
+from macrogen.timing import (
+    ACTION,
+    Key,
+    TimeModel,
+    analyse,
+    atoms_of,
+    body_atoms,
+    key,
+    offset_in,
+    time_ref,
+)
 
 __all__ = ["load_domain", "read_domain", "read_domain_text"]
 
@@ -111,17 +122,26 @@ class _Reader:
         self.parsed = parsed
         self.files = files
         self.declared: dict[str, set[Key]] = {"action": set(), "fluent": set(), "static": set()}
+        self.declared_at: dict[Key, SourceLocation] = {}
         self._read_directives()
         horizon = None
         if any(s.kind == "program" and s.name == "step" for s in parsed.statements):
             self.parsed = _from_multishot(parsed)
             horizon = MULTISHOT_HORIZON
-        self.tm: TimeModel = analyse(self.parsed, self.declared["action"], horizon)
+        self.tm: TimeModel = analyse(
+            self.parsed,
+            self.declared["action"],
+            horizon,
+            fluents=self.declared["fluent"],
+            statics=self.declared["static"],
+        )
+        for k in self.declared["action"]:
+            if k in self.tm.actions and self.tm.actions[k].file == "<directive>":
+                self.tm.actions[k] = self.declared_at[k]
         self.rules: list[_R] = []
         self.roles: dict[int, str] = {}
         self.owner: dict[int, tuple[str, ...]] = {}
         self.fluent_of: dict[int, Signature] = {}
-        self.fresh = itertools.count(1)
 
     # -- directives ---------------------------------------------------------------------------
 
@@ -136,7 +156,21 @@ class _Reader:
                             f"not '{item}'",
                             d.location,
                         )
-                    self.declared[d.kind].add((m.group(1).lstrip("-"), int(m.group(2))))
+                    k = (m.group(1).lstrip("-"), int(m.group(2)))
+                    for other, keys in self.declared.items():
+                        if other != d.kind and k in keys:
+                            raise ClassificationError(
+                                f"%@{d.kind} {k[0]}/{k[1]}: it is declared %@{other} already",
+                                d.location,
+                            )
+                    if d.kind in ("action", "fluent") and k[1] == 0:
+                        raise ClassificationError(
+                            f"%@{d.kind} {k[0]}/0: an {d.kind} has a time argument, so its "
+                            "arity is at least 1 (the arity counts the time argument)",
+                            d.location,
+                        )
+                    self.declared[d.kind].add(k)
+                    self.declared_at.setdefault(k, d.location)
             elif d.kind not in ("macro",):
                 raise ClassificationError(
                     f"unknown directive %@{d.kind} (expected %@action, %@fluent or %@static)",
@@ -147,18 +181,24 @@ class _Reader:
 
     def read(self) -> Domain:
         tm = self.tm
-        if tm.horizon is None:
+        if tm.horizon is None and tm.time_pred is None:
+            # time(T) alone bounds time when the instance gives the time facts; without a time
+            # predicate nothing does
             raise ClassificationError(
-                "cannot find the time bound: expected 'T < timemax' (or 'T < horizon', "
-                "time(0..C) facts, or the goal at the horizon)",
+                "cannot find the time steps: expected a bound 'T < timemax' (or "
+                "'T < horizon'), a time predicate 'time(T)' next to 'T+1', or time(0..C) facts",
                 self._first_location(),
             )
-        for k in self.declared["static"]:
-            tm.positions.pop(k, None)
-            tm.levels.pop(k, None)
-            tm.actions.pop(k, None)
         self._collect_rules()
         if not tm.actions:
+            for r in self.rules:
+                if isinstance(r.rule.head, Choice) and r.timed:
+                    raise ClassificationError(
+                        f"no actions: cannot find the time step of {_head_text(r.rule)}, which "
+                        "this choice rule reads from time-indexed atoms (an action takes its "
+                        "step as the last argument, '{ a(..,T) } :- ..., time(T)')",
+                        r.loc,
+                    )
             raise ClassificationError(
                 "no actions: an action is the atom of a choice rule head whose last argument "
                 "is the time step, e.g. '{ move(X,T) } :- ..., time(T), T < timemax.'",
@@ -203,7 +243,7 @@ class _Reader:
         for s in self.parsed.statements:
             if s.kind == "rule":
                 return s.location
-        return SourceLocation(self.files[0] if self.files else "<encoding>")
+        return SourceLocation(self.files[0] if self.files else "<encoding>", 1, 1)
 
     def _rule_of(self, i: int) -> Rule | None:
         for r in self.rules:
@@ -220,10 +260,17 @@ class _Reader:
                 self.roles[i] = s.kind
                 continue
             if s.raw or s.rule is None:
-                if any(n in s.text for n, _ in self.tm.positions):
+                timed = [k for k in s.predicates if k in self.tm.positions]
+                if timed and s.alternatives and all(map(self._fixed_time, s.alternatives)):
+                    # pooled facts of the initial state or the goal: `at((a;b),0).`
+                    self.roles[i] = "initial" if s.alternatives[0].head else "goal"
+                    continue
+                if timed:
                     raise ClassificationError(
-                        "cannot read this rule (theory atoms, disjunctions and pools are not "
-                        "part of the action-encoding style)",
+                        f"cannot read this rule: it uses {s.unsupported or 'a construct'}, "
+                        f"which is not part of the action-encoding style, on the time-indexed "
+                        f"{timed[0][0]}/{timed[0][1]} (write it with plain atoms, one head "
+                        "atom or one choice per rule)",
                         s.location,
                     )
                 self.roles[i] = "static"
@@ -234,15 +281,43 @@ class _Reader:
             if timed and tvar is None and not self._horizon_only(rule):
                 if rule.head is not None:
                     raise ClassificationError(
-                        "cannot find the time step of this rule: it mixes time-indexed atoms "
-                        "without one time variable (expected T, T+1 and time(T))",
+                        f"cannot find the time step of the rule for {_head_text(rule)}: it "
+                        "mixes time-indexed atoms without one time variable (expected T, T+1 "
+                        "and time(T))",
                         s.location,
                     )
                 self.roles[i] = "constraint"  # spans several time points
                 continue
             if tvar is not None and tvar != TIME:
                 rule = _rename_vars(rule, {tvar: TIME, **self._clashes(rule, tvar)})
+            if tvar is not None:
+                rule = self._earliest_at_t(rule)
             self.rules.append(_R(i, s, rule, timed))
+
+    def _fixed_time(self, rule: Rule) -> bool:
+        """Every time-indexed atom of ``rule`` is at a fixed time (a number or the horizon)."""
+        for a, _ in atoms_of(rule):
+            pos = self.tm.positions.get(key(a))
+            if pos is None:
+                continue
+            ref = offset_in(a.args[pos], None, self.tm)
+            if ref is None or not (ref.horizon or ref.absolute is not None):
+                return False
+        return True
+
+    def _earliest_at_t(self, rule: Rule) -> Rule:
+        """``rule`` with its step renamed so that its earliest time point is ``T``: the frame
+        ``f(X,T) :- f(X,T-1), not a(X,T-1), time(T)`` is read as
+        ``f(X,T+1) :- f(X,T), not a(X,T), time(T+1)``, the same rule."""
+        offsets = [
+            off
+            for a, _ in atoms_of(rule)
+            if key(a) in self.tm.positions and (off := self._offset(a)) is not None
+        ]
+        if not offsets or min(offsets) >= 0:
+            return rule
+        shifted = plus(Var(TIME), -min(offsets))
+        return map_rule(rule, lambda t: simplify(_subst_term(t, {TIME: shifted})))
 
     def _clashes(self, rule: Rule, tvar: str) -> dict[str, str]:
         names = _rule_vars(rule)
@@ -250,11 +325,16 @@ class _Reader:
             return {TIME: self._fresh_name(TIME, names)}
         return {}
 
-    def _fresh_name(self, base: str, taken: set[str]) -> str:
-        while True:
-            name = f"{base}_{next(self.fresh)}"
+    def _fresh_name(self, base: str, taken: set[str], plain: bool = False) -> str:
+        """``base`` itself (when ``plain``) or ``base_1``, ``base_2``, ...: the first not in
+        ``taken``. Numbering per name keeps the names of one rule independent of the others."""
+        if plain and base not in taken:
+            return base
+        for k in itertools.count(1):
+            name = f"{base}_{k}"
             if name not in taken:
                 return name
+        raise AssertionError("unreachable")
 
     def _horizon_only(self, rule: Rule) -> bool:
         for a, _ in atoms_of(rule):
@@ -331,28 +411,37 @@ class _Reader:
                 if isinstance(b, Lit) and b.sign == POS and key(b.atom) not in self.tm.positions:
                     continue  # a static guard such as ball(B)
                 frame.exceptions.append(b)
+            for other in frames:
+                if other.fluent == frame.fluent and _exceptions(other) != _exceptions(frame):
+                    raise ClassificationError(
+                        f"{head.pred}/{len(head.args)} has a second frame rule with other "
+                        f"exceptions (the first is at {other.r.loc}): what one of them stops, "
+                        "the other carries over; write one frame rule per fluent",
+                        r.loc,
+                    )
             frames.append(frame)
             self.roles[r.index] = "frame"
             self.fluent_of[r.index] = Signature(*key(head))
         return frames
 
     def _is_scaffolding(self, b: BodyLit) -> bool:
-        """``time(T)`` and the bound ``T < horizon``: time, not domain."""
+        """``time(T)`` and upper bounds of the step (``T < timemax``, ``T+1 <= timemax``,
+        ``timemax > T``, ``T < 5``): time, not domain. Other comparisons of the step, such as
+        ``T > 0``, are conditions of the rule."""
         if isinstance(b, Lit) and b.atom.pred == self.tm.time_pred and len(b.atom.args) == 1:
             return b.sign == POS
         if isinstance(b, Cmp):
-            vs = set(b.vars())
-            syms = {t.name for t in (b.left, b.right) if isinstance(t, Sym)}
-            if vs <= {TIME} and TIME in vs and syms <= {self.tm.horizon}:
-                return True
-            if vs == {TIME} and not syms:
+            op, left, right = b.op, b.left, b.right
+            if op in (">", ">="):
+                op, left, right = ("<" if op == ">" else "<="), right, left
+            if op not in ("<", "<="):
                 return False
-            if isinstance(b.right, BinOp | Sym) or isinstance(b.left, BinOp | Sym):
-                names = set()
-                for t in (b.left, b.right):
-                    map_terms(t, lambda x: names.add(x.name) if isinstance(x, Sym) else None)
-                if vs <= {TIME} and TIME in vs and names <= {self.tm.horizon}:
-                    return True
+            ref = time_ref(left, TIME, None)
+            if ref is None or ref.offset is None or any(term_vars(right)):
+                return False
+            names: set[str] = set()
+            map_terms(right, lambda x: names.add(x.name) if isinstance(x, Sym) else None)
+            return names <= {self.tm.horizon}
         return False
 
     # -- one action ---------------------------------------------------------------------------
@@ -370,7 +459,9 @@ class _Reader:
         choices = self._choice_rules(k)
         if not choices:
             raise ClassificationError(
-                f"%@action {k[0]}/{k[1]}: no choice rule chooses it", self._first_location()
+                f"%@action {k[0]}/{k[1]}: no choice rule chooses it (an action is chosen by "
+                f"'{{ {k[0]}(..,T) }} :- ...')",
+                self.declared_at.get(k) or self._first_location(),
             )
         if len(choices) > 1:
             raise ClassificationError(
@@ -382,11 +473,16 @@ class _Reader:
         head = element.lit.atom
         if self._offset(head) != 0:
             raise ClassificationError(
-                f"the action {head} must be chosen at the time variable T", r.loc
+                f"the action {head} is chosen at another step than the state its choice rule "
+                "reads: macrogen reads an action at T from the state at T, with its effects "
+                "at T+1",
+                r.loc,
             )
         if len(r.rule.head.elements) > 1:  # type: ignore[union-attr]
             raise ClassificationError(
-                "one action per choice rule: this choice head has several elements", r.loc
+                f"the choice rule of {k[0]} chooses several atoms ({_head_text(r.rule)}): "
+                "write one choice rule per action, and a constraint for how many may occur",
+                r.loc,
             )
         self.roles[r.index] = "action"
         self.owner[r.index] = (k[0],)
@@ -439,7 +535,7 @@ class _Reader:
             if isinstance(a, Var) and not a.is_wild and a.name not in names:
                 names.append(a.name)
             else:
-                fresh = self._fresh_name(f"P{i + 1}", taken | set(names))
+                fresh = self._fresh_name(f"P{i + 1}", taken | set(names), plain=True)
                 names.append(fresh)
                 if not (isinstance(a, Var) and a.is_wild):
                     eqs.append(Cmp("=", Var(fresh), a))
@@ -543,7 +639,9 @@ class _Reader:
             if hk in self.fluents or (head.neg and hk in self.tm.positions and off == 1):
                 if off != 1:
                     raise ClassificationError(
-                        f"the effect {head} of {k[0]} must hold at T+1", r.loc
+                        f"the effect {head} of {k[0]} must hold at T+1: an action at T reads "
+                        "the state at T and changes it at T+1",
+                        r.loc,
                     )
                 if hk not in self.fluents:
                     raise ClassificationError(
@@ -555,8 +653,14 @@ class _Reader:
                 cond = tuple(eqs) + tuple(self._condition(body, r))
                 eff = Effect(self._untime(head), cond, r.loc)
                 if head.neg:
-                    eff = Effect(
-                        Atom(head.pred, self._untime(head).args), cond, r.loc, via="strongneg"
+                    eff = _quantified(
+                        Effect(
+                            Atom(head.pred, self._untime(head).args),
+                            cond,
+                            r.loc,
+                            via="strongneg",
+                        ),
+                        schema.params,
                     )
                     delete.append(eff)
                     self.roles[r.index] = "delete"
@@ -604,7 +708,7 @@ class _Reader:
             pre=schema.pre,
             pre_neg=schema.pre_neg,
             add=tuple(add),
-            delete=tuple(delete),
+            delete=tuple(_dedup(delete)),
             conditional=tuple(conditional),
             constraints=tuple(constraints),
             location=schema.location,
@@ -674,9 +778,7 @@ class _Reader:
         fvars = [a.name if isinstance(a, Var) else None for a in frame.args]
         for exc in frame.exceptions:
             if isinstance(exc, Lit) and exc.sign == NOT and key(exc.atom) == k:
-                eff = self._direct_delete(schema, frame, fvars, exc.atom)
-                if eff is not None:
-                    out.append(eff)
+                out.append(self._direct_delete(schema, frame, fvars, exc.atom))
             elif isinstance(exc, Lit) and exc.sign == NOT and exc.atom.neg:
                 continue  # strong negation: deletes come from the rules for -f
             elif isinstance(exc, Lit) and exc.sign == NOT and key(exc.atom) in self.tm.positions:
@@ -690,9 +792,7 @@ class _Reader:
                         frame.r.loc,
                     )
                 if key(pattern) == k:
-                    eff = self._direct_delete(schema, frame, fvars, pattern)
-                    if eff is not None:
-                        out.append(eff)
+                    out.append(self._direct_delete(schema, frame, fvars, pattern))
                 elif key(pattern) in self.tm.positions:
                     out.extend(self._aux_deletes(schema, k, frame, fvars, pattern, frame.r, 0))
             elif isinstance(exc, Lit) and exc.sign == NOT and key(exc.atom) in self.tm.actions:
@@ -710,9 +810,13 @@ class _Reader:
 
     def _direct_delete(
         self, schema: ActionSchema, frame: _Frame, fvars: list[str | None], pattern: Atom
-    ) -> Effect | None:
+    ) -> Effect:
         if self._offset(pattern) != 0:
-            return None
+            raise ClassificationError(
+                f"the frame of {frame.fluent[0]} waits on {pattern}: its exceptions are the "
+                "actions of the step T, which change the state at T+1",
+                frame.r.loc,
+            )
         args = self._untime(pattern).args
         fmap: dict[str, str] = {}
         cond: list[BodyLit] = []
@@ -797,7 +901,8 @@ class _Reader:
             ]
             cond.extend(self._condition(body, r))
             args = tuple(fmap[v] if v is not None and v in fmap else WILD for v in fvars)
-            out.append(Effect(Atom(frame.fluent[0], args), tuple(cond), r.loc, via="aux"))
+            eff = Effect(Atom(frame.fluent[0], args), tuple(cond), r.loc, via="aux")
+            out.append(_quantified(eff, schema.params))
         return out
 
     def _unify_into(self, pattern: Atom, head: Atom, inner: Atom) -> Atom | None:
@@ -840,8 +945,9 @@ class _Reader:
                 continue
             if isinstance(head, Choice):
                 raise ClassificationError(
-                    "a choice of something that is not an action (its atoms have no time step "
-                    "as last argument)",
+                    f"cannot find the time step of the action {_head_text(rule)}: this choice "
+                    "rule reads time-indexed atoms, but an action takes its step as the last "
+                    "argument, '{ a(..,T) } :- ..., time(T)'",
                     r.loc,
                 )
             hk = key(head)
@@ -882,6 +988,23 @@ class _Reader:
 
 # ---------------------------------------------------------------------------------------------
 # helpers
+
+
+def _exceptions(frame: _Frame) -> set[str]:
+    """A frame's exceptions, written in the variables of its fluent's arguments."""
+    names = {
+        a.name: f"V{i}" for i, a in enumerate(frame.args) if isinstance(a, Var) and not a.is_wild
+    }
+    rule = _rename_vars(Rule(None, tuple(frame.exceptions)), names)
+    return {str(b) for b in rule.body}
+
+
+def _head_text(rule: Rule) -> str:
+    """The head of ``rule`` as written (the atoms of a choice), to name the rule in errors."""
+    head = rule.head
+    if isinstance(head, Choice):
+        return "; ".join(str(e.lit) for e in head.elements)
+    return "the constraint" if head is None else str(head)
 
 
 def _dedup(items: Iterable) -> list:  # type: ignore[type-arg]
@@ -941,6 +1064,44 @@ def _rename_vars(rule: Rule, names: dict[str, str]) -> Rule:
     if not names:
         return rule
     return map_rule(rule, lambda t: _rename_term(t, names))
+
+
+def _quantified(eff: Effect, params: Sequence[str]) -> Effect:
+    """A delete that only applies where its atom holds is a quantified delete.
+
+    ``-on(B,L0,T+1) :- move(B,L,T), on(B,L0,T).`` deletes ``on(B,L0)`` for the ``L0`` with
+    ``on(B,L0)`` true; deleting an atom that is false changes nothing, so this is the delete
+    ``on(B,_)``. The variables that become wildcards are the effect's own (not parameters)
+    that occur once in the atom and nowhere else in the condition.
+    """
+    for i, c in enumerate(eff.condition):
+        if not (isinstance(c, Lit) and c.sign == POS and c.atom == eff.atom):
+            continue
+        rest = [b for j, b in enumerate(eff.condition) if j != i]
+        elsewhere: set[str] = set()
+        for b in rest:
+            elsewhere.update(b.all_vars() if isinstance(b, Agg) else b.vars())
+        counts: dict[str, int] = {}
+        for a in eff.atom.args:
+            for v in term_vars(a):
+                counts[v] = counts.get(v, 0) + 1
+        local = {
+            a.name
+            for a in eff.atom.args
+            if isinstance(a, Var)
+            and not a.is_wild
+            and a.name not in params
+            and counts[a.name] == 1
+            and a.name not in elsewhere
+        }
+        if not local:
+            continue
+        bound = {v for v in counts if v not in local}
+        if not bound <= set(params) | elsewhere:
+            continue  # a variable of the atom inside a term: keep the condition
+        args = tuple(WILD if isinstance(a, Var) and a.name in local else a for a in eff.atom.args)
+        return Effect(eff.atom.with_args(args), tuple(rest), eff.location, eff.via)
+    return eff
 
 
 def _empty_aggregate_pattern(agg: Agg) -> Atom | None:

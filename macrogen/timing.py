@@ -76,6 +76,7 @@ class TimeModel:
     rule_var: dict[int, str | None] = field(default_factory=dict)  # statement index -> var
     multishot: bool = False
     step_param: str | None = None
+    statics: set[Key] = field(default_factory=set)  # declared static: never time-indexed
 
     def is_timed(self, atom: Atom) -> bool:
         return (atom.pred, len(atom.args)) in self.positions
@@ -185,11 +186,22 @@ def _shifted_var(term: Term) -> str | None:
 
 
 def analyse(
-    parsed: Parsed, extra_actions: set[Key] | None = None, horizon: str | None = None
+    parsed: Parsed,
+    extra_actions: set[Key] | None = None,
+    horizon: str | None = None,
+    *,
+    fluents: set[Key] | None = None,
+    statics: set[Key] | None = None,
 ) -> TimeModel:
     """Find time in ``parsed`` (encoding and instance statements together); ``horizon``
-    names the horizon constant when the caller knows it."""
+    names the horizon constant when the caller knows it. ``extra_actions`` and ``fluents``
+    (declared by directives, arity with time) take the time step as their last argument;
+    ``statics`` have none."""
     tm = TimeModel()
+    for k in (extra_actions or set()) | (fluents or set()):
+        if k[1] >= 1 and k not in (statics or set()):
+            tm.positions[k] = k[1] - 1
+    tm.statics = set(statics or ())
     rules = [(i, s) for i, s in enumerate(parsed.statements) if s.rule is not None]
     step_parts = [s for s in parsed.statements if s.kind == "program" and s.name == "step"]
     if step_parts:
@@ -201,7 +213,7 @@ def analyse(
             )
         tm.step_param = step_parts[0].params[0]
     else:
-        tm.time_pred = _find_time_pred(rules)
+        tm.time_pred = _find_time_pred(rules, tm.positions, tm.statics)
         tm.horizon = horizon or _find_horizon(rules, tm.time_pred, parsed)
     _find_positions(tm, rules)
     _find_actions(tm, rules, extra_actions or set())
@@ -209,23 +221,76 @@ def analyse(
     return tm
 
 
-def _find_time_pred(rules: list[tuple[int, SourceStatement]]) -> str | None:
+def _find_time_pred(
+    rules: list[tuple[int, SourceStatement]],
+    declared: dict[Key, int] | None = None,
+    statics: set[Key] | None = None,
+) -> str | None:
+    """The unary predicate of the time steps: read as ``time(V)`` next to ``V+1`` (or next to
+    ``V`` at the time argument of a ``declared`` predicate) in rules, preferably one given by
+    interval facts ``time(0..H)``. A unary predicate that is itself time-indexed (chosen,
+    derived at ``V+1`` like a 0-ary fluent ``f(T+1)``, or derived from those at the same step
+    like ``occ(T) :- a(X,T)``) is not it, unless declared static: ``%@static time/1`` with
+    ``time(T+1) :- time(T), T < n``."""
+    declared = declared or {}
     votes: Counter[str] = Counter()
+    facts: Counter[str] = Counter()
+    symbolic: Counter[str] = Counter()
+    timed: set[str] = set()
     for _, s in rules:
         rule = s.rule
         assert rule is not None
+        head = rule.head
+        if isinstance(head, Choice):
+            timed.update(e.lit.atom.pred for e in head.elements)
+        elif isinstance(head, Atom) and any(_shifted_var(t) for t in head.args):
+            timed.add(head.pred)
         shifted = {v for a, _ in atoms_of(rule) for t in a.args if (v := _shifted_var(t))}
+        if isinstance(head, Atom) and len(head.args) == 1:
+            arg = head.args[0]
+            if isinstance(arg, Var) and arg.name in shifted:
+                timed.add(head.pred)  # f(T) :- f(T-1): derived a step after the body
+        for a, _ in atoms_of(rule):
+            pos = declared.get(key(a))
+            if pos is not None and isinstance(a.args[pos], Var):
+                shifted.add(a.args[pos].name)  # type: ignore[union-attr]
         for b in rule.body:
-            if isinstance(b, Lit) and b.sign == POS and len(b.atom.args) == 1:
+            if (
+                isinstance(b, Lit)
+                and b.sign == POS
+                and len(b.atom.args) == 1
+                and key(b.atom) not in declared
+            ):
                 arg = b.atom.args[0]
-                if isinstance(arg, Var) and arg.name in shifted:
+                var = arg.name if isinstance(arg, Var) else _shifted_var(arg)
+                if var is not None and var in shifted:  # time(T) or time(T-1)
                     votes[b.atom.pred] += 1
         # facts time(0..H)
-        head = rule.head
         if isinstance(head, Atom) and not rule.body and len(head.args) == 1:
-            if isinstance(head.args[0], Interval) and isinstance(head.args[0].hi, Sym):
-                votes[head.pred] += 1
-    return votes.most_common(1)[0][0] if votes else None
+            if isinstance(head.args[0], Interval):
+                facts[head.pred] += 1
+                if isinstance(head.args[0].hi, Sym):
+                    symbolic[head.pred] += 1
+    for _, s in rules:
+        rule = s.rule
+        assert rule is not None
+        head = rule.head
+        if isinstance(head, Atom) and len(head.args) == 1 and isinstance(head.args[0], Var):
+            reads = {
+                b.atom.pred
+                for b in rule.body
+                if isinstance(b, Lit) and b.atom.args and b.atom.args[-1] == head.args[0]
+            }
+            if reads & timed:
+                timed.add(head.pred)
+    timed -= {n for n, a in statics or () if a == 1}
+    ranked = sorted(
+        (n for n in votes if n not in timed), key=lambda n: (n not in facts, -votes[n], n)
+    )
+    if ranked:
+        return ranked[0]
+    fallback = [n for n, _ in symbolic.most_common() if n not in timed]
+    return fallback[0] if fallback else None
 
 
 def _time_vars(rule: Rule, tm: TimeModel) -> set[str]:
@@ -305,6 +370,8 @@ def _find_positions(tm: TimeModel, rules: list[tuple[int, SourceStatement]]) -> 
             for a, _ in atoms_of(rule):
                 if a.pred == tm.time_pred and len(a.args) == 1:
                     continue  # the time domain itself is not a time-indexed predicate
+                if key(a) in tm.statics:
+                    continue
                 for i, t in enumerate(a.args):
                     if _is_time_term(t, tvar, tm):
                         k = key(a)
@@ -343,7 +410,8 @@ def _find_actions(tm: TimeModel, rules: list[tuple[int, SourceStatement]], extra
                 if k in tm.positions and k not in tm.actions:
                     tm.actions[k] = s.location
     for k in extra:
-        tm.actions.setdefault(k, SourceLocation("<directive>"))
+        if k in tm.positions:
+            tm.actions.setdefault(k, SourceLocation("<directive>"))
 
 
 def offset_in(term: Term, tvar: str | None, tm: TimeModel) -> TimeRef | None:
