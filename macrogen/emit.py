@@ -395,12 +395,11 @@ def _first_atom(e: AggElem) -> Atom | None:
 
 
 def _offset(text: str, s: Statement) -> int:
-    """Where statement ``s`` starts in its file's text."""
+    """Where statement ``s`` starts in its file's text (clingo counts columns in bytes)."""
     lines = text.split("\n")
-    start = sum(len(ln) + 1 for ln in lines[: s.location.line - 1]) + s.location.column - 1
-    if text[start : start + len(s.text)] == s.text:
-        return start
-    found = text.find(s.text, max(0, start - 200))
-    if found < 0:
+    line = lines[s.location.line - 1]
+    column = len(line.encode("utf-8")[: s.location.column - 1].decode("utf-8", "ignore"))
+    start = sum(len(ln) + 1 for ln in lines[: s.location.line - 1]) + column
+    if text[start : start + len(s.text)] != s.text:
         raise CompositionError("cannot find the statement in its file", s.location)
-    return found
+    return start

@@ -111,7 +111,7 @@ def to_multishot(parsed: Parsed, tm: TimeModel, files: Sequence[str] | None = No
             base.append((stm.text.strip(), stm.location))
             continue
         if stm.raw or stm.rule is None:
-            if _mentions(stm.text, tm):
+            if _mentions(stm, tm):
                 raise ClassificationError(
                     "cannot derive the multi-shot form of a rule macrogen does not read",
                     stm.location,
@@ -124,11 +124,9 @@ def to_multishot(parsed: Parsed, tm: TimeModel, files: Sequence[str] | None = No
     return MultiShot(tuple(base), tuple(step), tuple(check))
 
 
-def _mentions(text: str, tm: TimeModel) -> bool:
-    names = {n for n, _ in tm.positions}
-    if tm.horizon:
-        names.add(tm.horizon)
-    return any(n in text for n in names)
+def _mentions(stm: SourceStatement, tm: TimeModel) -> bool:
+    """A statement the model does not represent uses a time-indexed predicate."""
+    return any(k in tm.positions for k in stm.predicates)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -121,8 +121,8 @@ class Fn:
         return f"{self.name}({inner})" if self.args else self.name
 
 
-# Binding strength of clingo's binary operators (higher binds tighter).
-_PRECEDENCE = {"?": 1, "^": 2, "&": 3, "+": 4, "-": 4, "*": 5, "/": 5, "\\": 5, "**": 6}
+# Binding strength of clingo's binary operators (higher binds tighter): ^ binds loosest.
+_PRECEDENCE = {"^": 1, "?": 2, "&": 3, "+": 4, "-": 4, "*": 5, "/": 5, "\\": 5, "**": 6}
 
 
 @dataclass(frozen=True, order=True)
@@ -136,6 +136,8 @@ class BinOp:
 
         def side(t: Term, right: bool) -> str:
             text = str(t)
+            if isinstance(t, Interval):
+                return f"({text})"
             if isinstance(t, BinOp):
                 theirs = _PRECEDENCE[t.op]
                 # ** is right-associative, everything else left-associative
@@ -160,7 +162,7 @@ class UnOp:
         if self.op == "|":
             return f"|{self.arg}|"
         text = str(self.arg)
-        if isinstance(self.arg, BinOp):
+        if isinstance(self.arg, BinOp | Interval):
             text = f"({text})"
         return f"{self.op}{text}"
 
@@ -392,7 +394,9 @@ class Rule:
         head = "" if self.head is None else str(self.head)
         if not self.body:
             return f"{head}." if head else ":- #true."
-        body = ", ".join(str(b) for b in self.body)
+        # after a conditional literal a comma would extend its condition: use ';' then
+        sep = "; " if any(isinstance(b, CondLit) for b in self.body) else ", "
+        body = sep.join(str(b) for b in self.body)
         return f"{head} :- {body}." if head else f":- {body}."
 
 

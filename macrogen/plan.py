@@ -26,6 +26,7 @@ import clingo
 from macrogen.asp import Parsed, parse_program
 from macrogen.errors import EncodingSyntaxError, InputError, SourceLocation
 from macrogen.incremental import QUERY, to_multishot
+from macrogen.memory import peak_rss_kib
 from macrogen.timing import Key, TimeModel, analyse, offset_in
 
 __all__ = ["MODES", "Plan", "PlanStep", "Program", "load_program", "plan"]
@@ -442,6 +443,7 @@ def plan(
         result = ("timeout", None, [])
     status, h, atoms = result
     stats = {
+        "peak_rss_kib": peak_rss_kib(),
         "ground_s": round(clock.ground_s, 4),
         "solve_s": round(clock.solve_s, 4),
         "total_s": round(time.monotonic() - clock.start, 4),

@@ -153,29 +153,16 @@ def test_normal_forms(text: str, normal: str) -> None:
     assert str(one_rule(text)) == normal
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="model.Rule.__str__ joins body literals with ',' after a conditional literal, "
-    "which clingo reads as more of its condition (';' is needed)",
-)
 def test_conditional_literal_followed_by_another_literal() -> None:
     text = "p :- q(X) : r(X); s."
     assert clingo_rules(str(one_rule(text))) == clingo_rules(text)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="model.BinOp/UnOp.__str__ do not parenthesise an interval operand",
-)
 def test_interval_inside_an_operation() -> None:
     text = "p(X) :- X = (1..2)+1."
     assert clingo_rules(str(one_rule(text))) == clingo_rules(text)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="model._PRECEDENCE has ? below ^; clingo binds ^ loosest, then ?, then &",
-)
 def test_xor_binds_loosest() -> None:
     text = "p(1?(2^3))."
     assert clingo_rules(str(one_rule(text))) == clingo_rules(text)
@@ -280,8 +267,7 @@ def _terms() -> st.SearchStrategy[Term]:
     )
 
     def extend(inner: st.SearchStrategy[Term]) -> st.SearchStrategy[Term]:
-        # without ^ (see the xfail test of its precedence)
-        ops = st.sampled_from(["+", "-", "*", "/", "\\", "**", "&", "?"])
+        ops = st.sampled_from(["+", "-", "*", "/", "\\", "**", "&", "?", "^"])
         return st.one_of(
             st.builds(BinOp, ops, inner, inner),
             st.builds(UnOp, st.sampled_from(["-", "~", "|"]), inner).filter(
@@ -295,7 +281,7 @@ def _terms() -> st.SearchStrategy[Term]:
 
 
 TERMS = _terms()
-TOP_TERMS = TERMS | st.builds(Interval, TERMS, TERMS)  # intervals only at the top (see xfail)
+TOP_TERMS = TERMS | st.builds(Interval, TERMS, TERMS)
 ATOMS = st.builds(Atom, NAMES, st.lists(TOP_TERMS, max_size=3).map(tuple), st.booleans())
 CMP_OPS = st.sampled_from(["<", "<=", ">", ">=", "=", "!="])
 LITS = st.builds(Lit, ATOMS, st.sampled_from([POS, NOT, NOTNOT]))

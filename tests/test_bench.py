@@ -61,8 +61,15 @@ FAKE_PLANNER = textwrap.dedent(
     timeout = float(args[args.index("--timeout") + 1])
 
 
+    def peak():  # as the real planner reports it: its own high-water mark
+        for line in open("/proc/self/status"):
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1])
+
+
     def answer(status, code, length=None):
-        stats = {"ground_s": 0.01, "solve_s": 0.02, "total_s": 0.03, "horizons": 4}
+        stats = {"ground_s": 0.01, "solve_s": 0.02, "total_s": 0.03, "horizons": 4,
+                 "peak_rss_kib": peak()}
         plan = [{"step": 0, "action": "a", "args": [1]}] if status == "solved" else []
         out = {"status": status, "optimal": status == "solved", "length": length,
                "plan": plan, "stats": stats}

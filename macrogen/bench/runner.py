@@ -9,7 +9,10 @@ line is built by :func:`planner_command` only. Limits are enforced in the parent
 - memory: ``RLIMIT_AS`` is set in the child before it starts (``preexec_fn``); a child that
   dies of ``MemoryError`` or ``std::bad_alloc``, or of ``SIGKILL`` under the limit, is
   recorded as ``memout``;
-- peak memory and CPU times come from ``os.wait4``'s resource usage of the child.
+- peak memory is the planner's own high-water mark (``VmHWM``, see :mod:`macrogen.memory`):
+  the larger of what the planner reports in its stats and what the parent samples from
+  ``/proc`` while it runs; ``wait4``'s ``ru_maxrss`` is used only where there is no ``/proc``
+  (it includes the parent's size at the fork). CPU times come from ``os.wait4``.
 
 :func:`run_tasks` runs pairs on a thread pool (each thread waits on one subprocess) and hands
 each result to a callback in the calling thread, which is the store's only writer. On
@@ -42,6 +45,7 @@ from tqdm import tqdm
 from macrogen.bench.store import Record
 from macrogen.bench.tasks import Task
 from macrogen.errors import InputError
+from macrogen.memory import peak_rss_kib
 
 __all__ = [
     "DEFAULT_PLANNER",
@@ -308,10 +312,17 @@ def _exited_within(pid: int, fd: int | None, seconds: float) -> bool:
     return False
 
 
-def _await_exit(pid: int, deadline: float, stop: threading.Event) -> _End:
+def _await_exit(
+    pid: int, deadline: float, stop: threading.Event, peak: list[int] | None = None
+) -> _End:
+    """Wait for the child; ``peak`` (one number) keeps the largest ``VmHWM`` sampled."""
     fd = _pidfd(pid)
     try:
         while True:
+            if peak is not None:
+                sampled = peak_rss_kib(pid)
+                if sampled is not None and sampled > peak[0]:
+                    peak[0] = sampled
             left = deadline - time.monotonic()
             if _exited_within(pid, fd, min(left, _TICK)):
                 return _End.EXITED
@@ -375,8 +386,9 @@ def run_task(
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         t0 = time.monotonic()
         child = _spawn(planner_command(task, planner), s.memory_mb, out, err)
+        sampled = [0]
         try:
-            end = _await_exit(child.pid, t0 + s.timeout + s.grace, stop)
+            end = _await_exit(child.pid, t0 + s.timeout + s.grace, stop, sampled)
             wall = time.monotonic() - t0
         except BaseException:
             _stop_gently(child.pid)
@@ -401,7 +413,7 @@ def run_task(
         timeout=s.timeout,
         memory_limited=s.memory_mb is not None,
     )
-    return _result(verdict, child.returncode, wall, usage, stderr, started)
+    return _result(verdict, child.returncode, wall, usage, stderr, started, sampled[0])
 
 
 def _result(
@@ -411,10 +423,13 @@ def _result(
     usage: resource.struct_rusage,
     stderr: str,
     started: str,
+    sampled_peak: int = 0,
 ) -> RunResult:
     payload = verdict.payload or {}
     raw_stats = payload.get("stats")
     stats: dict[str, Any] = raw_stats if isinstance(raw_stats, dict) else {}
+    reported = stats.get("peak_rss_kib")
+    peak = max(sampled_peak, reported if _is_int(reported) else 0)
     optimal = payload.get("optimal")
     length = payload.get("length")
     horizons = stats.get("horizons")
@@ -431,7 +446,7 @@ def _result(
         wall_s=wall,
         user_s=usage.ru_utime,
         sys_s=usage.ru_stime,
-        peak_rss_kib=int(usage.ru_maxrss),
+        peak_rss_kib=peak or int(usage.ru_maxrss),
         exit_code=exit_code,
         message=verdict.message,
         stderr_tail=stderr[-STDERR_TAIL:],

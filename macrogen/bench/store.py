@@ -88,7 +88,8 @@ class Record:
 
     Times are seconds; ``wall_s`` is the wall-clock time of the whole planner process as the
     runner measured it (what PAR10 counts), ``planner_total_s`` the planner's own figure.
-    ``peak_rss_kib`` is the child's ``ru_maxrss``. ``exit_code`` is negative for a signal.
+    ``peak_rss_kib`` is the planner's own peak (``VmHWM``, see :mod:`macrogen.memory`).
+    ``exit_code`` is negative for a signal.
     JSON columns: ``encoding_files`` (``[{"path", "sha256"}]``), ``planner_args`` (a list),
     ``plan`` (the planner's plan). Timestamps are ISO 8601 in UTC.
     """
