@@ -1,0 +1,350 @@
+"""``macrogen check``: is a macro encoding equivalent to its base encoding on these instances?
+
+Exit status: 0 every check passed, 1 a difference was found, 2 bad input, 3 time out (before
+any difference was found). With ``--mutants``: 0 when the unmutated encoding passes and every
+valid mutant is killed, 1 when a mutant survives or the unmutated encoding fails.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from macrogen.check import Counterexample, EquivalenceReport, InstanceResult, check
+from macrogen.errors import InputError
+from macrogen.mutants import OPERATORS, MutantResult, SweepResult, sweep
+
+__all__ = ["register", "render", "render_sweep", "run"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "check",
+        help="check a macro encoding against its base encoding on instances",
+        description="Transition equivalence per macro (from every state met: initial states, "
+        "states along plans, a breadth-first walk of the base encoding, optionally perturbed "
+        "states, one macro step has the successors of its sequence of simple steps, argument "
+        "for argument) and plan level per instance (expanded macro plans are base plans, both "
+        "agree on solvability within the bound, optimal lengths side by side). Exit status: "
+        "0 equivalent on what was explored, 1 a difference, 2 bad input, 3 time out.",
+    )
+    p.add_argument("base", help="the base encoding (one-shot)")
+    p.add_argument("macro", help="the macro encoding (one-shot)")
+    p.add_argument(
+        "--instances",
+        nargs="+",
+        required=True,
+        metavar="PATH",
+        help="instance files, or directories searched for *.lp",
+    )
+    p.add_argument(
+        "--spec",
+        metavar="SPEC",
+        help="the macro spec saying which sequence each macro stands for (a spec macro's name "
+        "is the macro action's, its head gives the argument order); default: the macro "
+        "encoding's %%@macro directives",
+    )
+    p.add_argument("--depth", type=int, default=2, metavar="K", help="walk depth (default 2)")
+    p.add_argument(
+        "--states",
+        type=int,
+        default=300,
+        metavar="N",
+        help="at most N states from the walk per instance (default 300)",
+    )
+    p.add_argument(
+        "--perturb",
+        type=int,
+        default=0,
+        metavar="M",
+        help="also M states one fluent atom away from the explored ones, per instance (default 0)",
+    )
+    p.add_argument(
+        "--plans",
+        type=int,
+        default=10,
+        metavar="P",
+        help="validate up to P optimal plans of the macro encoding per instance (default 10)",
+    )
+    p.add_argument(
+        "--max-horizon",
+        type=int,
+        default=None,
+        metavar="H",
+        help="the plan level's bound (default: the instance's horizon constant, else 16)",
+    )
+    p.add_argument("--no-plan-level", action="store_true", help="transitions only")
+    p.add_argument(
+        "--timeout", type=float, default=None, metavar="S", help="seconds for the whole check"
+    )
+    p.add_argument("--jobs", type=int, default=1, metavar="J", help="worker processes")
+    p.add_argument(
+        "--max-counterexamples",
+        type=int,
+        default=3,
+        metavar="C",
+        help="counterexamples explained per macro and kind (all are counted; default 3)",
+    )
+    p.add_argument("--fail-fast", action="store_true", help="stop at the first difference")
+    p.add_argument(
+        "--mutants",
+        action="store_true",
+        help="mutation analysis: check the macro encoding and every mutant of it, print the "
+        "kill table (--timeout applies to each run)",
+    )
+    p.add_argument(
+        "--operators",
+        default=",".join(OPERATORS),
+        metavar="OP,...",
+        help=f"mutation operators with --mutants (default {','.join(OPERATORS)})",
+    )
+    p.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    p.set_defaults(run=run)
+
+
+def _options(args: argparse.Namespace) -> dict[str, Any]:
+    for name in ("depth", "states", "perturb", "plans"):
+        if getattr(args, name) < 0:
+            raise InputError(f"--{name} must not be negative")
+    if args.jobs < 1:
+        raise InputError("--jobs must be at least 1")
+    if args.max_horizon is not None and args.max_horizon < 0:
+        raise InputError("--max-horizon must not be negative")
+    if args.timeout is not None and args.timeout <= 0:
+        raise InputError("--timeout must be positive")
+    return {
+        "spec": args.spec,
+        "depth": args.depth,
+        "max_states": args.states,
+        "perturb": args.perturb,
+        "plans": args.plans,
+        "max_horizon": args.max_horizon,
+        "timeout": args.timeout,
+        "max_counterexamples": args.max_counterexamples,
+        "plan_level": not args.no_plan_level,
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    options = _options(args)
+    if args.mutants:
+        operators = [op.strip() for op in args.operators.split(",") if op.strip()]
+        result = sweep(
+            args.base, args.macro, args.instances, operators=operators, jobs=args.jobs, **options
+        )
+        if args.json:
+            json.dump(result.to_json(), sys.stdout)
+            sys.stdout.write("\n")
+        else:
+            sys.stdout.write(render_sweep(result))
+        return result.exit_status
+    report = check(
+        args.base,
+        args.macro,
+        args.instances,
+        jobs=args.jobs,
+        fail_fast=args.fail_fast,
+        **options,
+    )
+    if args.json:
+        json.dump(report.to_json(), sys.stdout)
+        sys.stdout.write("\n")
+    else:
+        sys.stdout.write(render(report))
+    return report.exit_status
+
+
+# ---------------------------------------------------------------------------------------------
+# text
+
+
+def _table(rows: list[list[str]], right: set[int]) -> list[str]:
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    out = []
+    for r in rows:
+        cells = [
+            c.rjust(w) if i in right else c.ljust(w)
+            for i, (c, w) in enumerate(zip(r, widths, strict=True))
+        ]
+        out.append("  " + "  ".join(cells).rstrip())
+    return out
+
+
+def _length(info: dict[str, Any] | None, bound: int, key: str = "length") -> str:
+    if not info:
+        return "-"
+    if info.get("status") == "solved":
+        return str(info.get(key))
+    if info.get("status") == "no_plan":
+        return f"none<={bound}"
+    return str(info.get("status"))
+
+
+def _short(path: str) -> str:
+    p = Path(path)
+    return str(Path(p.parent.name) / p.name) if p.parent.name else p.name
+
+
+def render(report: EquivalenceReport) -> str:
+    o = report.options
+    lines = [
+        f"macrogen check: {', '.join(report.macro)} against {', '.join(report.base)}, "
+        f"{len(report.instances)} instance{'s' if len(report.instances) != 1 else ''}",
+        "",
+        "macros:",
+    ]
+    for m in report.macros:
+        lines.append(f"  {m.text()}   [{m.source}]")
+    lines += [
+        "",
+        f"transition equivalence (states: initial, along plans, walk of depth {o.depth} "
+        f"(at most {o.max_states}), {o.perturb} perturbed):",
+    ]
+    rows = [["action", "kind", "states", "transitions", "differences"]]
+    for s in report.summaries:
+        rows.append([s.name, s.kind, str(s.states), str(s.transitions), str(s.differences)])
+    lines += _table(rows, {2, 3, 4})
+    lines += ["", "states per instance:"]
+    rows = [["instance", "initial", "walk", "plans", "perturbed", "compared", "status"]]
+    for r in report.instances:
+        st = r.states
+        rows.append(
+            [
+                _short(r.file),
+                str(st.get("initial", 0)),
+                str(st.get("bfs", 0)),
+                str(st.get("plans", 0)),
+                str(st.get("perturbed", 0)),
+                str(st.get("compared", 0)),
+                r.status,
+            ]
+        )
+    lines += _table(rows, {1, 2, 3, 4, 5})
+    if o.plan_level:
+        lines += ["", "plan level (optimal lengths; macro steps, their expansion, base steps):"]
+        rows = [["instance", "bound", "macro", "expanded", "base", "plans checked", "agree"]]
+        for r in report.instances:
+            rows.append(_plan_row(r))
+        lines += _table(rows, {1, 2, 3, 4, 5})
+    if report.counterexamples:
+        lines += ["", f"counterexamples ({report.differences} differences in all):"]
+        for i, cx in enumerate(report.counterexamples, start=1):
+            lines += _counterexample(i, cx)
+    lines += ["", _verdict(report), _cost(report)]
+    return "\n".join(lines) + "\n"
+
+
+def _plan_row(r: InstanceResult) -> list[str]:
+    p = r.plan
+    if not p:
+        return [_short(r.file), "-", "-", "-", "-", "-", r.status]
+    bound = p.get("bound", 0)
+    mac = p.get("macro")
+    plans = p.get("plans_validated")
+    agree = p.get("agree")
+    return [
+        _short(r.file),
+        str(bound),
+        _length(mac, bound),
+        _length(mac, bound, "expanded") if mac and mac.get("status") == "solved" else "-",
+        _length(p.get("base"), bound),
+        "-" if plans is None else str(plans),
+        "yes" if agree else ("no" if agree is False else r.status),
+    ]
+
+
+def _atoms(change: dict[str, Any]) -> str:
+    items = [f"+{a}" for a in change.get("added", [])] + [
+        f"-{a}" for a in change.get("removed", [])
+    ]
+    return " ".join(items) if items else "(no change)"
+
+
+def _counterexample(i: int, cx: Counterexample) -> list[str]:
+    args = ",".join(str(a) for a in cx.args)
+    head = f"{cx.macro}({args})" if args else cx.macro
+    out = [f"  {i}. {cx.kind}: {head} on {_short(cx.instance)} ({cx.origin})"]
+    if cx.state:
+        out.append(f"     state: {' '.join(cx.state)}")
+    if cx.kind == "plan":
+        if cx.only_macro:
+            steps = " ; ".join(
+                f"{s['action']}({','.join(str(a) for a in s['args'])})" for s in cx.only_macro
+            )
+            out.append(f"     plan: {steps}")
+        out.append(f"     {cx.parted}")
+        return out
+    if cx.only_macro:
+        for c in cx.only_macro:
+            out.append(f"     only the macro reaches:    {_atoms(c)}")
+    else:
+        out.append("     only the macro reaches:    (nothing)")
+    if cx.only_sequence:
+        for c in cx.only_sequence:
+            out.append(f"     only the sequence reaches: {_atoms(c)}")
+    else:
+        out.append("     only the sequence reaches: (nothing)")
+    out.append(f"     where they part: {cx.parted}")
+    return out
+
+
+def _verdict(report: EquivalenceReport) -> str:
+    if report.status == "different":
+        return (
+            f"NOT EQUIVALENT: {report.differences} difference"
+            f"{'s' if report.differences != 1 else ''}"
+        )
+    if report.status == "timeout":
+        return "TIME OUT before every check ran (no difference found so far)"
+    return "EQUIVALENT on the states and plans explored (not a proof for all instances)"
+
+
+def _cost(report: EquivalenceReport) -> str:
+    st = report.stats()
+    parts = [f"{report.seconds:.1f} s wall"]
+    for label, key in (
+        ("plan level", "plan_s"),
+        ("of which planning with the base", "plan_base_s"),
+        ("with the macro encoding", "plan_macro_s"),
+        ("transitions", "transitions_s"),
+        ("walk", "explore_s"),
+    ):
+        if key in st:
+            parts.append(f"{label} {st[key]:.1f} s")
+    calls = int(sum(v for k, v in st.items() if k.endswith("_calls")))
+    parts.append(f"{calls} clingo calls")
+    return "time: " + ", ".join(parts) + " (summed over instances)"
+
+
+def render_sweep(result: SweepResult) -> str:
+    lines = [
+        f"unmutated encoding: {result.original.status.upper()}"
+        f" ({result.original.differences} differences)",
+        "",
+    ]
+    rows = [["#", "operator", "macro", "site", "result", "killed by"]]
+    for r in result.results:
+        rows.append(_mutant_row(r))
+    lines += _table(rows, {0})
+    lines += ["", "kill rate by operator (killed / valid; stillborn mutants do not ground):"]
+    rows = [["operator", "killed", "valid", "stillborn"]]
+    for op, (k, v, s) in result.by_operator().items():
+        rows.append([op, str(k), str(v), str(s)])
+    lines += _table(rows, {1, 2, 3})
+    survivors = [str(r.mutant.index) for r in result.results if r.status == "survived"]
+    rate = f"kill rate: {len(result.killed)}/{len(result.valid)} = {100 * result.kill_rate:.1f}%"
+    if survivors:
+        rate += f"; survivors: {', '.join(survivors)}"
+    lines += ["", rate]
+    return "\n".join(lines) + "\n"
+
+
+def _mutant_row(r: MutantResult) -> list[str]:
+    m = r.mutant
+    by = r.killed_by if r.status == "killed" else ""
+    if r.status == "stillborn":
+        by = r.killed_by.splitlines()[0][:60]
+    return [str(m.index), m.operator, m.macro, m.site, r.status, by]
