@@ -455,6 +455,13 @@ class _Composer:
                 if isinstance(c, Cmp) and c.op == "!="
             }
             for c in b.schema.constraints:
+                folded = self._as_static(c)
+                if folded is not None:
+                    # `:- a(..), L != J.` is the condition L = J of the choice: grounding the
+                    # macro's choice rule then skips what the constraint would throw away
+                    if folded not in static:
+                        static.append(folded)
+                    continue
                 constraints.append(self._local(c, b))
         for p in pre:
             if p in pre_neg:
@@ -664,7 +671,7 @@ class _Composer:
             del_meets = [(e, m) for e, m in del_meets if not self._known_different(m)]
             if positive:
                 if any(not m and not e.condition for e, m in add_meets):
-                    return _Outcome("done")
+                    return _Outcome("done", conditions)  # what later steps required still holds
                 if add_meets:
                     return _Outcome("stage")
                 for e, m in del_meets:
@@ -868,11 +875,21 @@ class _Composer:
         if killed is not None:
             body.append(Lit(killed, NOT))
         self.rules.append(Rule(head, tuple(body)))
+        strong = killed is not None and any(e.via == "strongneg" for e in dels)
+        added = Atom(f"{name}_add", (*params, *xs, TIME))
         for e in (*b.schema.add, *b.schema.conditional):
             if not _same_pred(e.atom, Atom(pred, xs)):
                 continue
             cond = [self._at_stage(c, k - 1) for c in e.condition]
             self.rules.append(Rule(Atom(name, (*params, *e.atom.args, TIME)), (m, *cond)))
+            if strong:
+                self.aux[added.pred] = Signature(added.pred, len(added.args))
+                self.rules.append(Rule(Atom(added.pred, (*params, *e.atom.args, TIME)), (m, *cond)))
+        if strong and added.pred in self.aux:
+            # an encoding that deletes by strong negation cannot derive f and -f at once: a
+            # step whose add meets its own delete does not apply (a hidden precondition)
+            assert killed is not None
+            self.rules.append(Rule(None, (m, Lit(added), Lit(killed))))
 
     def _copy_derived(self, r: Rule, k: int, name: str) -> None:
         """A derived predicate's rule, read on the state before step ``k``."""
@@ -928,6 +945,19 @@ class _Composer:
                 body.append(self._at_stage(lit, b.index))
         return LocalConstraint(tuple(body), (), c.location)
 
+    def _as_static(self, c: LocalConstraint) -> BodyLit | None:
+        """The negation of a local constraint that reads one static literal, else None."""
+        if c.helpers or len(c.body) != 1:
+            return None
+        (b,) = c.body
+        if isinstance(b, Cmp):
+            return b.negated()
+        if isinstance(b, Lit) and not self._state_atom(b.atom):
+            if Signature(b.atom.pred, len(b.atom.args) + 1) in self.domain.auxiliaries:
+                return None  # an auxiliary of the step, read without its time argument
+            return Lit(b.atom, POS if b.sign == NOT else NOT)
+        return None
+
     def _rule_lit_at_stage(self, lit: BodyLit, k: int) -> BodyLit:
         if isinstance(lit, Lit) and self._timed_state(lit.atom):
             untimed = Atom(lit.atom.pred, lit.atom.args[:-1], lit.atom.neg)
@@ -961,7 +991,17 @@ class _Composer:
                 for e in (*b.schema.add, *b.schema.conditional, *b.schema.delete)
                 if e.atom.pred == pred and len(e.atom.args) == arity
             )
-            if len(touching) == 1 or plain:
+            strong = any(
+                e.via == "strongneg"
+                for b in touching
+                for e in b.schema.delete
+                if e.atom.pred == pred and len(e.atom.args) == arity
+            )
+            if strong and len(touching) > 1:
+                # a delete by strong negation must match the state at its own step exactly
+                # (f and -f cannot both hold): follow the intermediate states
+                a, c, d = self._simulated_effects(pred, arity, n)
+            elif len(touching) == 1 or plain:
                 a, c, d = self._strips_effects(pred, arity, steps)
                 if a is None:
                     a, c, d = self._simulated_effects(pred, arity, n)

@@ -240,7 +240,11 @@ class _Writer:
 
     def _strongneg_rule(self, sec: _Section, e: Effect) -> Rule:
         args = tuple(Var(f"D{i + 1}_") if a == WILD else a for i, a in enumerate(e.atom.args))
-        body: list[BodyLit] = [Lit(sec.atom), Lit(self.d.timed(Atom(e.atom.pred, args), T))]
+        # unlike a frame exception, -f is not harmless where f does not hold (f and -f cannot
+        # both be derived): guard by f only what the delete leaves open, as the base does
+        body: list[BodyLit] = [Lit(sec.atom)]
+        if _open_vars(Atom(e.atom.pred, args), e.condition, sec.comp.macro.schema.params):
+            body.append(Lit(self.d.timed(Atom(e.atom.pred, args), T)))
         body.extend(self._timed(c) for c in e.condition)
         head = self.d.timed(Atom(e.atom.pred, args, neg=True), T1)
         return Rule(head, tuple(body))
@@ -377,6 +381,18 @@ class _Writer:
 
 
 # ---------------------------------------------------------------------------------------------
+
+
+def _open_vars(atom: Atom, condition: Sequence[BodyLit], params: Sequence[str]) -> set[str]:
+    """Variables of ``atom`` that neither the macro's parameters nor a positive literal of
+    ``condition`` binds."""
+    bound = set(params)
+    for c in condition:
+        if isinstance(c, Lit) and c.sign == POS:
+            bound.update(c.atom.vars())
+        elif isinstance(c, Cmp) and c.op == "=" and isinstance(c.left, Var):
+            bound.add(c.left.name)
+    return set(atom.vars()) - bound
 
 
 def _unique(rules: list[Rule]) -> list[Rule]:

@@ -75,6 +75,28 @@ def apply(act: Act, binding: dict[str, int], state: frozenset[GroundAtom]) -> fr
     return frozenset((state - deleted) | added)  # type: ignore[arg-type]
 
 
+def clashes(
+    act: Act, binding: dict[str, int], state: frozenset[GroundAtom], strong: set[str]
+) -> bool:
+    """clingo's reading of strong negation: an action that derives f and -f for one atom has
+    no answer set. Its deletes of a strongly negated fluent are written -f(..) for the atoms
+    named, and for the atoms that hold where the delete has a wildcard."""
+    added = {(f, ground(args, binding)) for f, args in act.add if f in strong}
+    for f, args in act.delete:
+        if f not in strong:
+            continue
+        pattern = ground(args, binding)
+        if "_" not in pattern:
+            if (f, pattern) in added:
+                return True
+            continue
+        for atom in state:
+            if atom[0] == f and atom in added:
+                if all(p == "_" or p == v for p, v in zip(pattern, atom[1], strict=True)):
+                    return True
+    return False
+
+
 def run_sequence(
     dom: Dom,
     steps: list[tuple[str, tuple[Arg, ...]]],
@@ -82,13 +104,14 @@ def run_sequence(
     state: frozenset[GroundAtom],
 ) -> frozenset[GroundAtom] | None:
     """The state after the steps (arguments in the macro's variables), or None if one fails."""
+    strong = {f for f, i in zip(FLUENTS, dom.idioms, strict=True) if i == "strongneg"}
     for name, args in steps:
         act = dom.action(name)
         local = {
             p: (binding[a] if isinstance(a, str) else a)
             for p, a in zip(act.params, args, strict=True)
         }
-        if not applicable(act, local, state):
+        if not applicable(act, local, state) or clashes(act, local, state, strong):
             return None
         state = apply(act, local, state)
     return state
@@ -182,16 +205,6 @@ def domain(draw: st.DrawFn, plain: bool = False) -> Dom:
     acts = [draw(action(name, plain)) for name in ("a", "b", "c")]
     kinds = ("frame",) if plain else ("frame", "aux", "strongneg")
     idioms = tuple(draw(st.sampled_from(kinds)) for _ in FLUENTS)
-    # an action that adds and deletes one atom by strong negation is inconsistent in clingo
-    # (f and -f at once): keep such deletes out of strong-negation fluents
-    strong = {f for f, i in zip(FLUENTS, idioms, strict=True) if i == "strongneg"}
-    for i, act in enumerate(acts):
-        keep = tuple(
-            (f, args)
-            for f, args in act.delete
-            if f not in strong or not any(g == f and may_meet(args, brgs) for g, brgs in act.add)
-        )
-        acts[i] = Act(act.name, act.params, act.differ, act.pre, act.pre_neg, act.add, keep)
     return Dom(tuple(acts), idioms)
 
 
