@@ -22,8 +22,19 @@ from macrogen.timing import analyse
 __all__ = ["BASES", "MACRO_SETS", "generated_files"]
 
 BASES = ("encodings/base/saes.lp", "encodings/base/standard.lp")
-# (base, spec, output stem): each gives stem.lp, stem_only.lp and their multi-shot forms
-MACRO_SETS = (("encodings/base/saes.lp", "encodings/macros/paper.macros", "maes"),)
+# (base files, spec, output stem, variants): "added" gives stem.lp, "only" stem_only.lp, each
+# with its multi-shot form stem[_only].incremental.lp. MAES over the symmetry breaking comes
+# only with the simple actions: its release names the lower link first, so the published
+# changeAngle_release cannot turn an upper link and the macros alone are incomplete.
+MACRO_SETS = (
+    (("encodings/base/saes.lp",), "encodings/macros/paper.macros", "maes", ("added", "only")),
+    (
+        ("encodings/base/saes.lp", "encodings/base/saes_symmetry.lp"),
+        "encodings/macros/paper.macros",
+        "maes_symmetry",
+        ("added",),
+    ),
+)
 OUT = "encodings/generated"
 
 
@@ -44,11 +55,12 @@ def generated_files(root: str | Path = ".") -> dict[str, str]:
             "check(t)).\n% Do not edit: run `make generated`."
         )
         out[f"{OUT}/{stem}.incremental.lp"] = to_multishot(parsed, analyse(parsed)).text(header)
-    for base, spec_file, stem in MACRO_SETS:
-        text = _read(root, base)
-        domain = read_domain(parse_sources([(base, text)]), [base])
+    for bases, spec_file, stem, variants in MACRO_SETS:
+        texts = {b: _read(root, b) for b in bases}
+        domain = read_domain(parse_sources(list(texts.items())), list(bases))
         comps = compose_all(domain, parse_spec(_read(root, spec_file), spec_file))
-        for suffix, only in (("", False), ("_only", True)):
+        for variant in variants:
+            suffix, only = ("_only", True) if variant == "only" else ("", False)
             for form, incremental in (("lp", False), ("incremental.lp", True)):
                 name = f"{OUT}/{stem}{suffix}.{form}"
                 out[name] = emit(
@@ -56,7 +68,7 @@ def generated_files(root: str | Path = ".") -> dict[str, str]:
                     comps,
                     only_macros=only,
                     incremental=incremental,
-                    sources={base: text},
+                    sources=texts,
                     header=f"Macros from {spec_file}. Run `make generated` to remake this file.",
                     name=name,
                 )

@@ -30,6 +30,7 @@ from macrogen.model import (
     BodyLit,
     Cmp,
     CondLit,
+    Interval,
     Lit,
     Num,
     Rule,
@@ -157,13 +158,10 @@ def place_rule(
                 "and the horizon can be placed in a multi-shot program",
                 stm.location,
             )
-    body, bounded = _strip_time_guards(rule, tvar, tm, stm)
-    if at_horizon:
-        if tvar is not None and points:
-            raise ClassificationError(
-                "a rule that reads both the horizon and the time variable cannot be placed",
-                stm.location,
-            )
+    body, bounded, relative = _strip_time_guards(rule, tvar, tm, stm)
+    if (relative or at_horizon) and tvar is not None:
+        return [("check", _relative_to_horizon(rule, body, tvar, bounded, tm, stm))]
+    if relative or at_horizon:
         if rule.head is not None:
             raise ClassificationError(
                 "a rule that derives an atom from the state at the horizon cannot be placed "
@@ -175,6 +173,41 @@ def place_rule(
         return [("check", Rule(None, (*new.body, query), rule.location))]
     if tvar is None:  # static, or only the absolute time 0
         return [("base", Rule(rule.head, body, rule.location))]
+    return _place_by_points(rule, body, tvar, bounded, points, stm)
+
+
+def _relative_to_horizon(
+    rule: Rule,
+    body: tuple[BodyLit, ...],
+    tvar: str,
+    bounded: bool,
+    tm: TimeModel,
+    stm: SourceStatement,
+) -> Rule:
+    """A constraint that reads the horizon beside the time variable (`f(T) > timemax - T`):
+    checked once the horizon is known, in check(t), for every T of 0..t (0..t-1 when bounded
+    by the horizon)."""
+    if rule.head is not None:
+        raise ClassificationError(
+            "a rule that derives an atom from the horizon and the time variable cannot be "
+            "placed in a multi-shot program: only integrity constraints can read the horizon",
+            stm.location,
+        )
+    new = _substitute_horizon(Rule(None, body, rule.location), tm.horizon)
+    last: Term = plus(Sym(PARAM), -1) if bounded else Sym(PARAM)
+    domain = Cmp("=", Var(tvar), Interval(Num(0), last))
+    query = Lit(Atom(QUERY, (Sym(PARAM),)))
+    return Rule(None, (domain, *new.body, query), rule.location)
+
+
+def _place_by_points(
+    rule: Rule,
+    body: tuple[BodyLit, ...],
+    tvar: str,
+    bounded: bool,
+    points: list[float],
+    stm: SourceStatement,
+) -> list[tuple[str, Rule]]:
     if not points:
         points = [0.0]
     top = max(points)
@@ -231,9 +264,12 @@ def _plain_var(t: Term, tvar: str) -> bool:
 
 def _strip_time_guards(
     rule: Rule, tvar: str | None, tm: TimeModel, stm: SourceStatement
-) -> tuple[tuple[BodyLit, ...], bool]:
+) -> tuple[tuple[BodyLit, ...], bool, bool]:
+    """The body without ``time(T)`` and the bound, whether it had the bound, and whether it
+    reads the horizon otherwise (in a comparison, an aggregate's guard)."""
     body: list[BodyLit] = []
     bounded = False
+    relative = False
     for b in rule.body:
         if isinstance(b, Lit) and b.atom.pred == tm.time_pred and len(b.atom.args) == 1:
             if b.sign == POS and isinstance(b.atom.args[0], Var) and b.atom.args[0].name == tvar:
@@ -246,13 +282,9 @@ def _strip_time_guards(
             if bound is False:
                 continue
         if tm.horizon and _uses_const(b, tm.horizon) and not _time_position_only(b, tm):
-            raise ClassificationError(
-                f"the horizon {tm.horizon} is used in '{b}': only 'T < {tm.horizon}' and "
-                f"the time argument of the goal can be placed in a multi-shot program",
-                stm.location,
-            )
+            relative = True
         body.append(b)
-    return tuple(body), bounded
+    return tuple(body), bounded, relative
 
 
 def _uses_const(b: BodyLit, name: str) -> bool:

@@ -412,6 +412,7 @@ def plan(
     satisficing: bool = False,
     threads: int = 1,
     configuration: str | None = None,
+    constants: dict[str, str] | None = None,
     program: Program | None = None,
 ) -> Plan:
     """Plan with ``encoding`` (one file or several) on ``instance`` (one or several files)."""
@@ -432,6 +433,10 @@ def plan(
     if bound < start:
         raise InputError(f"the maximum horizon {bound} is below the start horizon {start}")
     options = _base_options(threads, configuration)
+    for name, value in (constants or {}).items():
+        if not name.isidentifier() or name == prog.tm.horizon:
+            raise InputError(f"cannot set the constant '{name}'")
+        options += ["-c", f"{name}={value}"]
     trace: list[list[Any]] = []
     try:
         engine = (_Incremental if mode == "incremental" else _Restart)(prog, options, clock)

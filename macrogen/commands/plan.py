@@ -47,6 +47,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="NAME",
         help="clingo's --configuration (auto, frumpy, jumpy, tweety, handy, crafty, trendy, many)",
     )
+    p.add_argument(
+        "--const",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="set a #const of the program, like clingo's -c (repeatable)",
+    )
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
     p.set_defaults(run=run)
 
@@ -63,6 +70,16 @@ def _start(text: str) -> int | str:
     return value
 
 
+def _constants(items: list[str]) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or not name or not value:
+            raise InputError(f"--const takes NAME=VALUE, not '{item}'")
+        out[name] = value
+    return out
+
+
 def run(args: argparse.Namespace) -> int:
     result = plan(
         [args.encoding, *args.add],
@@ -74,6 +91,7 @@ def run(args: argparse.Namespace) -> int:
         satisficing=args.satisficing,
         threads=args.threads,
         configuration=args.config,
+        constants=_constants(args.const),
     )
     if args.json:
         json.dump(result.to_json(), sys.stdout)
