@@ -985,12 +985,6 @@ class _Composer:
                     for e in (*b.schema.add, *b.schema.conditional, *b.schema.delete)
                 )
             ]
-            plain = all(
-                not e.condition
-                for b in touching
-                for e in (*b.schema.add, *b.schema.conditional, *b.schema.delete)
-                if e.atom.pred == pred and len(e.atom.args) == arity
-            )
             strong = any(
                 e.via == "strongneg"
                 for b in touching
@@ -1001,12 +995,11 @@ class _Composer:
                 # a delete by strong negation must match the state at its own step exactly
                 # (f and -f cannot both hold): follow the intermediate states
                 a, c, d = self._simulated_effects(pred, arity, n)
-            elif len(touching) == 1 or plain:
+            else:
+                # the formulas where they decide every meeting, else the intermediate states
                 a, c, d = self._strips_effects(pred, arity, steps)
                 if a is None:
                     a, c, d = self._simulated_effects(pred, arity, n)
-            else:
-                a, c, d = self._simulated_effects(pred, arity, n)
             adds.extend(x for x in a if x not in adds)
             conditional.extend(x for x in c if x not in conditional)
             deletes.extend(x for x in d if x not in deletes)

@@ -57,10 +57,10 @@ passed(J2,t) :- move_link_to_central(L,J,G,t-1), joint(J2), J2 <= J.
 passed(J,t) :- passed(J,t-1).
 :- move_link_to_central(L,J,G,t-1), passed(J,t-1).
 lower_turned(J,t) :- changeAngle(L1,L2,J,A1,A2,G1,G2,t-1), L1 < L2.
-lower_turned(J,t) :- lower_turned(J,t-1), not release_links(_,_,J,_,_,t-1), not changeAngle_release__del_lower_turned(J,t-1), not take_changeAngle_release__del_lower_turned(J,t-1).
+lower_turned(J,t) :- lower_turned(J,t-1), not release_links(_,_,J,_,_,t-1), not changeAngle_release(_,_,J,_,_,_,_,t-1), not take_changeAngle_release(_,_,J,_,_,_,_,t-1).
 :- changeAngle(L1,L2,J,A1,A2,G1,G2,t-1), L1 > L2, lower_turned(J,t-1).
 went(L1,D,t) :- changeAngle(L1,L2,J,A1,A2,G1,G2,t-1), step_dir(A1,A2,D).
-went(L,D,t) :- went(L,D,t-1), not release_links(L,_,_,_,_,t-1), not release_links(_,L,_,_,_,t-1), not changeAngle_release__del_went(L,D,t-1), not take_changeAngle_release__del_went(L,D,t-1).
+went(L,D,t) :- went(L,D,t-1), not release_links(L,_,_,_,_,t-1), not release_links(_,L,_,_,_,t-1), not changeAngle_release(L,_,_,_,_,_,_,t-1), not changeAngle_release(_,L,_,_,_,_,_,t-1), not take_changeAngle_release(L,_,_,_,_,_,_,t-1), not take_changeAngle_release(_,L,_,_,_,_,_,t-1).
 :- changeAngle(L1,L2,J,A1,A2,G1,G2,t-1), step_dir(A1,A2,D), went(L1,-D,t-1).
 occ(t-1) :- action(t-1,_).
 :- occ(t-1), t-1 > 0, not occ(t-2).
@@ -78,22 +78,9 @@ hasAngle(L1,A1,t) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1).
 free(G1,t) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1).
 free(G2,t) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1).
 hasAngle(L_s1,(A_s1+A1-A2+360)\360,t) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), far_side(L_s1,L1,L2), hasAngle(L_s1,A_s1,t-1).
-lower_turned(X1_,t) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,t-1).
-went(X1_,X2_,t) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1).
-changeAngle_release__del_lower_turned(X1_,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), lower_turned(X1_,t-1), lower_turned(X1_,t-1), not changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,t-1).
-changeAngle_release__del_went(X1_,X2_,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), went(X1_,X2_,t-1), went(X1_,X2_,t-1), not changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1).
 turned(L1,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1).
 turned(L_s1,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), far_side(L_s1,L1,L2).
 action(t-1,changeAngle_release(L1,L2,J,A1,A2,G1,G2)) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1).
-changeAngle_release__lower_turned_2(L1,L2,J,A1,A2,G1,G2,X1_,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), lower_turned(X1_,t-1).
-changeAngle_release__lower_turned_2(L1,L2,J,A1,A2,G1,G2,J,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), L1 < L2.
-changeAngle_release__lower_turned_3_del(L1,L2,J,A1,A2,G1,G2,X1_,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), changeAngle_release__lower_turned_2(L1,L2,J,A1,A2,G1,G2,X1_,t-1), X1_ = J.
-changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), changeAngle_release__lower_turned_2(L1,L2,J,A1,A2,G1,G2,X1_,t-1), not changeAngle_release__lower_turned_3_del(L1,L2,J,A1,A2,G1,G2,X1_,t-1).
-changeAngle_release__went_2(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), went(X1_,X2_,t-1).
-changeAngle_release__went_2(L1,L2,J,A1,A2,G1,G2,L1,D_s1,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), step_dir(A1,A2,D_s1).
-changeAngle_release__went_3_del(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), changeAngle_release__went_2(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1), X1_ = L1.
-changeAngle_release__went_3_del(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), changeAngle_release__went_2(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1), X1_ = L2.
-changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), changeAngle_release__went_2(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1), not changeAngle_release__went_3_del(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1).
 :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), L1 > L2, lower_turned(J,t-1).
 :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), step_dir(A1,A2,D_s1), went(L1,-D_s1,t-1).
 { take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1) } :- connected(J,L1), connected(J,L2), L1 != L2, gripper(G1), gripper(G2), G1 != G2, L1 <= L2, G1 <= G2, next_angle(A1,A2), in_centre(J,t-1), free(G1,t-1), free(G2,t-1), hasAngle(L1,A2,t-1), not in_hand(L1,t-1), not in_hand(L2,t-1).
@@ -101,22 +88,9 @@ free(G1,t) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1).
 free(G2,t) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1).
 hasAngle(L1,A1,t) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1).
 hasAngle(L_s2,(A_s2+A1-A2+360)\360,t) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), far_side(L_s2,L1,L2), hasAngle(L_s2,A_s2,t-1).
-lower_turned(X1_,t) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), take_changeAngle_release__lower_turned_4(L1,L2,J,A1,A2,G1,G2,X1_,t-1).
-went(X1_,X2_,t) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), take_changeAngle_release__went_4(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1).
-take_changeAngle_release__del_lower_turned(X1_,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), lower_turned(X1_,t-1), lower_turned(X1_,t-1), not take_changeAngle_release__lower_turned_4(L1,L2,J,A1,A2,G1,G2,X1_,t-1).
-take_changeAngle_release__del_went(X1_,X2_,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), went(X1_,X2_,t-1), went(X1_,X2_,t-1), not take_changeAngle_release__went_4(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1).
 action(t-1,take_changeAngle_release(L1,L2,J,A1,A2,G1,G2)) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1).
 turned(L1,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1).
 turned(L_s2,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), far_side(L_s2,L1,L2).
-take_changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), lower_turned(X1_,t-1).
-take_changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,J,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), L1 < L2.
-take_changeAngle_release__lower_turned_4_del(L1,L2,J,A1,A2,G1,G2,X1_,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), take_changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,t-1), X1_ = J.
-take_changeAngle_release__lower_turned_4(L1,L2,J,A1,A2,G1,G2,X1_,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), take_changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,t-1), not take_changeAngle_release__lower_turned_4_del(L1,L2,J,A1,A2,G1,G2,X1_,t-1).
-take_changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), went(X1_,X2_,t-1).
-take_changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,L1,D_s2,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), step_dir(A1,A2,D_s2).
-take_changeAngle_release__went_4_del(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), take_changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1), X1_ = L1.
-take_changeAngle_release__went_4_del(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), take_changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1), X1_ = L2.
-take_changeAngle_release__went_4(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), take_changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1), not take_changeAngle_release__went_4_del(L1,L2,J,A1,A2,G1,G2,X1_,X2_,t-1).
 :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), L1 > L2, lower_turned(J,t-1).
 :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1), step_dir(A1,A2,D_s2), went(L1,-D_s2,t-1).
 

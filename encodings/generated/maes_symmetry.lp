@@ -123,12 +123,12 @@ passed(J,T+1) :- passed(J,T), time(T), T < timemax.
 % Rotations within a session commute: the upper link's turns come before the lower link's,
 % and a link never turns back before its session ends.
 lower_turned(J,T+1) :- changeAngle(L1,L2,J,A1,A2,G1,G2,T), L1 < L2.
-lower_turned(J,T+1) :- lower_turned(J,T), time(T), T < timemax, not release_links(_,_,J,_,_,T), not changeAngle_release__del_lower_turned(J,T), not take_changeAngle_release__del_lower_turned(J,T).
+lower_turned(J,T+1) :- lower_turned(J,T), time(T), T < timemax, not release_links(_,_,J,_,_,T), not changeAngle_release(_,_,J,_,_,_,_,T), not take_changeAngle_release(_,_,J,_,_,_,_,T).
 :- changeAngle(L1,L2,J,A1,A2,G1,G2,T), L1 > L2, lower_turned(J,T).
 step_dir(A1,A2,1) :- next_angle(A1,A2), (A1 - A2 + 360) \ 360 = granularity.
 step_dir(A1,A2,-1) :- next_angle(A1,A2), (A2 - A1 + 360) \ 360 = granularity.
 went(L1,D,T+1) :- changeAngle(L1,L2,J,A1,A2,G1,G2,T), step_dir(A1,A2,D).
-went(L,D,T+1) :- went(L,D,T), time(T), T < timemax, not release_links(L,_,_,_,_,T), not release_links(_,L,_,_,_,T), not changeAngle_release__del_went(L,D,T), not take_changeAngle_release__del_went(L,D,T).
+went(L,D,T+1) :- went(L,D,T), time(T), T < timemax, not release_links(L,_,_,_,_,T), not release_links(_,L,_,_,_,T), not changeAngle_release(L,_,_,_,_,_,_,T), not changeAngle_release(_,L,_,_,_,_,_,T), not take_changeAngle_release(L,_,_,_,_,_,_,T), not take_changeAngle_release(_,L,_,_,_,_,_,T).
 :- changeAngle(L1,L2,J,A1,A2,G1,G2,T), step_dir(A1,A2,D), went(L1,-D,T).
 
 % Idle steps come last: an action at T needs one at T-1.
@@ -161,30 +161,17 @@ action(T,linkToCentralTake(L,J,G,L2,G2)) :- linkToCentralTake(L,J,G,L2,G2,T).
 % static    connected(J,L1); connected(J,L2); L1 != L2; gripper(G1); gripper(G2); G1 != G2; next_angle(A1,A2); L1 <= L2
 % pre       in_centre(J); grasped(G1,L1); grasped(G2,L2); hasAngle(L1,A2)
 % add       hasAngle(L1,A1); free(G1); free(G2)
-% cond add  hasAngle(L_s1,(A_s1+A1-A2+360)\360) : far_side(L_s1,L1,L2), hasAngle(L_s1,A_s1); lower_turned(X1_) : changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,T); went(X1_,X2_) : changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T)
-% del       hasAngle(L1,_); hasAngle(L_s1,_) : far_side(L_s1,L1,L2); lower_turned(X1_) : lower_turned(X1_,T), not changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,T); went(X1_,X2_) : went(X1_,X2_,T), not changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T); grasped(G1,L1); grasped(G2,L2); in_hand(L1); in_hand(L2)
+% cond add  hasAngle(L_s1,(A_s1+A1-A2+360)\360) : far_side(L_s1,L1,L2), hasAngle(L_s1,A_s1)
+% del       hasAngle(L1,_); hasAngle(L_s1,_) : far_side(L_s1,L1,L2); lower_turned(J); went(L1,_); went(L2,_); grasped(G1,L1); grasped(G2,L2); in_hand(L1); in_hand(L2)
 %@macro changeAngle_release(L1,L2,J,A1,A2,G1,G2) = changeAngle(L1,L2,J,A1,A2,G1,G2) ; release_links(L1,L2,J,G1,G2).
 { changeAngle_release(L1,L2,J,A1,A2,G1,G2,T) } :- connected(J,L1), connected(J,L2), L1 != L2, gripper(G1), gripper(G2), G1 != G2, next_angle(A1,A2), L1 <= L2, time(T), T < timemax, in_centre(J,T), grasped(G1,L1,T), grasped(G2,L2,T), hasAngle(L1,A2,T).
 hasAngle(L1,A1,T+1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).
 free(G1,T+1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).
 free(G2,T+1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).
 hasAngle(L_s1,(A_s1+A1-A2+360)\360,T+1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), far_side(L_s1,L1,L2), hasAngle(L_s1,A_s1,T).
-lower_turned(X1_,T+1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,T).
-went(X1_,X2_,T+1) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T).
-changeAngle_release__del_lower_turned(X1_,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), lower_turned(X1_,T), lower_turned(X1_,T), not changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,T).
-changeAngle_release__del_went(X1_,X2_,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), went(X1_,X2_,T), went(X1_,X2_,T), not changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T).
 turned(L1,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).
 turned(L_s1,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), far_side(L_s1,L1,L2).
 action(T,changeAngle_release(L1,L2,J,A1,A2,G1,G2)) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).
-changeAngle_release__lower_turned_2(L1,L2,J,A1,A2,G1,G2,X1_,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), lower_turned(X1_,T).
-changeAngle_release__lower_turned_2(L1,L2,J,A1,A2,G1,G2,J,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), L1 < L2.
-changeAngle_release__lower_turned_3_del(L1,L2,J,A1,A2,G1,G2,X1_,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), changeAngle_release__lower_turned_2(L1,L2,J,A1,A2,G1,G2,X1_,T), X1_ = J.
-changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), changeAngle_release__lower_turned_2(L1,L2,J,A1,A2,G1,G2,X1_,T), not changeAngle_release__lower_turned_3_del(L1,L2,J,A1,A2,G1,G2,X1_,T).
-changeAngle_release__went_2(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), went(X1_,X2_,T).
-changeAngle_release__went_2(L1,L2,J,A1,A2,G1,G2,L1,D_s1,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), step_dir(A1,A2,D_s1).
-changeAngle_release__went_3_del(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), changeAngle_release__went_2(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T), X1_ = L1.
-changeAngle_release__went_3_del(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), changeAngle_release__went_2(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T), X1_ = L2.
-changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), changeAngle_release__went_2(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T), not changeAngle_release__went_3_del(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T).
 :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), L1 > L2, lower_turned(J,T).
 :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), step_dir(A1,A2,D_s1), went(L1,-D_s1,T).
 #show changeAngle_release/8.
@@ -195,30 +182,17 @@ changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T) :- changeAngle_releas
 % pre       in_centre(J); free(G1); free(G2); hasAngle(L1,A2)
 % pre not   in_hand(L1); in_hand(L2)
 % add       free(G1); free(G2); hasAngle(L1,A1)
-% cond add  hasAngle(L_s2,(A_s2+A1-A2+360)\360) : far_side(L_s2,L1,L2), hasAngle(L_s2,A_s2); lower_turned(X1_) : take_changeAngle_release__lower_turned_4(L1,L2,J,A1,A2,G1,G2,X1_,T); went(X1_,X2_) : take_changeAngle_release__went_4(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T)
-% del       grasped(G1,L1); grasped(G2,L2); in_hand(L1); in_hand(L2); hasAngle(L1,_); hasAngle(L_s2,_) : far_side(L_s2,L1,L2); lower_turned(X1_) : lower_turned(X1_,T), not take_changeAngle_release__lower_turned_4(L1,L2,J,A1,A2,G1,G2,X1_,T); went(X1_,X2_) : went(X1_,X2_,T), not take_changeAngle_release__went_4(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T)
+% cond add  hasAngle(L_s2,(A_s2+A1-A2+360)\360) : far_side(L_s2,L1,L2), hasAngle(L_s2,A_s2)
+% del       grasped(G1,L1); grasped(G2,L2); in_hand(L1); in_hand(L2); hasAngle(L1,_); hasAngle(L_s2,_) : far_side(L_s2,L1,L2); lower_turned(J); went(L1,_); went(L2,_)
 %@macro take_changeAngle_release(L1,L2,J,A1,A2,G1,G2) = take_links_to_move(L1,L2,J,G1,G2) ; changeAngle(L1,L2,J,A1,A2,G1,G2) ; release_links(L1,L2,J,G1,G2).
 { take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T) } :- connected(J,L1), connected(J,L2), L1 != L2, gripper(G1), gripper(G2), G1 != G2, L1 <= L2, G1 <= G2, next_angle(A1,A2), time(T), T < timemax, in_centre(J,T), free(G1,T), free(G2,T), hasAngle(L1,A2,T), not in_hand(L1,T), not in_hand(L2,T).
 free(G1,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).
 free(G2,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).
 hasAngle(L1,A1,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).
 hasAngle(L_s2,(A_s2+A1-A2+360)\360,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), far_side(L_s2,L1,L2), hasAngle(L_s2,A_s2,T).
-lower_turned(X1_,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), take_changeAngle_release__lower_turned_4(L1,L2,J,A1,A2,G1,G2,X1_,T).
-went(X1_,X2_,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), take_changeAngle_release__went_4(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T).
-take_changeAngle_release__del_lower_turned(X1_,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), lower_turned(X1_,T), lower_turned(X1_,T), not take_changeAngle_release__lower_turned_4(L1,L2,J,A1,A2,G1,G2,X1_,T).
-take_changeAngle_release__del_went(X1_,X2_,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), went(X1_,X2_,T), went(X1_,X2_,T), not take_changeAngle_release__went_4(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T).
 action(T,take_changeAngle_release(L1,L2,J,A1,A2,G1,G2)) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).
 turned(L1,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).
 turned(L_s2,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), far_side(L_s2,L1,L2).
-take_changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), lower_turned(X1_,T).
-take_changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,J,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), L1 < L2.
-take_changeAngle_release__lower_turned_4_del(L1,L2,J,A1,A2,G1,G2,X1_,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), take_changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,T), X1_ = J.
-take_changeAngle_release__lower_turned_4(L1,L2,J,A1,A2,G1,G2,X1_,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), take_changeAngle_release__lower_turned_3(L1,L2,J,A1,A2,G1,G2,X1_,T), not take_changeAngle_release__lower_turned_4_del(L1,L2,J,A1,A2,G1,G2,X1_,T).
-take_changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), went(X1_,X2_,T).
-take_changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,L1,D_s2,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), step_dir(A1,A2,D_s2).
-take_changeAngle_release__went_4_del(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), take_changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T), X1_ = L1.
-take_changeAngle_release__went_4_del(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), take_changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T), X1_ = L2.
-take_changeAngle_release__went_4(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), take_changeAngle_release__went_3(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T), not take_changeAngle_release__went_4_del(L1,L2,J,A1,A2,G1,G2,X1_,X2_,T).
 :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), L1 > L2, lower_turned(J,T).
 :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T), step_dir(A1,A2,D_s2), went(L1,-D_s2,T).
 #show take_changeAngle_release/8.

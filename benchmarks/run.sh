@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# The benchmarks of docs/benchmarks.md, as commands. Usage: benchmarks/run.sh SECTION...
+# Sections: planner (issue 2), macros (issue 4), study (issue 6), all. Results go to
+# benchmarks/results/SECTION.sqlite (an interrupted run resumes); reports to
+# benchmarks/results/SECTION-*.md and cactus plots next to them.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+M=${MACROGEN:-.venv/bin/macrogen}
+JOBS=${JOBS:-2}
+TIMEOUT=${TIMEOUT:-60}
+MEM=${MEM:-8192}            # MB per run (2 runs at a time on 24 GB)
+INST=benchmarks/instances
+OUT=benchmarks/results
+mkdir -p "$INST" "$OUT"
+B=encodings/base
+G=encodings/generated
+
+bench() {  # bench DB MODE "PLAN ARGS" ENCODINGS INSTANCES
+  "$M" bench --db "$1" --mode "$2" --plan-args "$3" --encodings "$4" --instances "$5" \
+    --timeout "$TIMEOUT" --memory-limit "$MEM" --jobs "$JOBS" --no-progress
+}
+
+planner() {
+  local db=$OUT/planner.sqlite
+  "$M" generate --model extended --links 4,5,6,8 --angles 4 --per-class 10 --seed 2026 --out $INST/planner-ext
+  "$M" generate --model extended --links 4 --angles 6 --per-class 10 --seed 2026 --out $INST/planner-ext
+  "$M" generate --model simple --links 12 --angles 4,6 --per-class 10 --seed 2026 --out $INST/planner-std
+  local best=$B/saes.lp+$B/saes_symmetry.lp+$B/saes_bound.lp
+  # the published procedure, incremental solving, and the best combination, side by side
+  bench $db restart "" "saes-restart=$B/saes.lp" $INST/planner-ext
+  bench $db incremental "" "saes-incremental=$B/saes.lp" $INST/planner-ext
+  bench $db incremental "--start-horizon auto" "saes-best=$best" $INST/planner-ext
+  bench $db incremental "--satisficing --start-horizon auto" "saes-satisficing=$B/saes.lp" $INST/planner-ext
+  # each lever alone (and all together with two threads), on 5 and 6 links at 4 angles
+  mkdir -p $INST/planner-levers
+  cp -r $INST/planner-ext/5_4 $INST/planner-ext/6_4 $INST/planner-levers/
+  bench $db incremental "--start-horizon auto" "lever-lower-bound=$B/saes.lp" $INST/planner-levers
+  bench $db incremental "" "lever-symmetry=$B/saes.lp+$B/saes_symmetry.lp" $INST/planner-levers
+  bench $db incremental "" "lever-bound-constraints=$B/saes.lp+$B/saes_bound.lp" $INST/planner-levers
+  bench $db incremental "--start-horizon auto --threads 2 --config many" "lever-all-2-threads=$best" $INST/planner-levers
+  # Standard on 12 links
+  bench $db restart "" "standard-restart=$B/standard.lp" $INST/planner-std
+  bench $db incremental "" "standard-incremental=$B/standard.lp" $INST/planner-std
+  bench $db incremental "--start-horizon auto" "standard-best=$B/standard.lp+$B/standard_bound.lp" $INST/planner-std
+  "$M" report --db $db --format markdown --output $OUT/planner-report.md --plot $OUT/planner-cactus.png
+}
+
+macros() {
+  local db=$OUT/macros.sqlite
+  "$M" generate --model extended --links 4,5,6,7,8 --angles 4,6 --per-class 5 --seed 2027 --out $INST/macros-ext
+  # plain encodings, incremental planner from horizon 0
+  bench $db incremental "" "saes=$B/saes.lp" $INST/macros-ext
+  bench $db incremental "" "maes=$G/maes.lp" $INST/macros-ext
+  bench $db incremental "" "maes-only=$G/maes_only.lp" $INST/macros-ext
+  # with the planner's knowledge: symmetry breaking, bound on the steps left, lower-bound start
+  bench $db incremental "--start-horizon auto" "saes-best=$B/saes.lp+$B/saes_symmetry.lp+$B/saes_bound.lp" $INST/macros-ext
+  bench $db incremental "--start-horizon auto --const setup=1" "maes-best=$G/maes_symmetry.lp+$B/saes_bound.lp" $INST/macros-ext
+  bench $db incremental "--start-horizon auto --const setup=1" "maes-only-best=$G/maes_only.lp+$B/saes_bound.lp" $INST/macros-ext
+  "$M" report --db $db --format markdown --output $OUT/macros-report.md --plot $OUT/macros-cactus.png
+}
+
+study() {
+  local db=$OUT/study.sqlite
+  "$M" generate --model extended --links 4,5,6,7,8,10,11,12 --angles 4,6 --per-class 2 --seed 2028 --out $INST/study-ext
+  "$M" generate --model simple --links 4,5,6,7,8,10,11,12 --angles 4,6 --per-class 2 --seed 2028 --out $INST/study-std
+  # the study's procedure (restart from horizon 0) on the shipped encodings
+  bench $db restart "" "Standard=$B/standard.lp" $INST/study-std
+  bench $db restart "" "SAES=$B/saes.lp,MAES=$G/maes.lp,MAES-only=$G/maes_only.lp" $INST/study-ext
+  "$M" report --db $db --format markdown --output $OUT/study-report.md --plot $OUT/study-cactus.png
+}
+
+for section in "${@:-all}"; do
+  case "$section" in
+    planner) planner ;;
+    macros) macros ;;
+    study) study ;;
+    all) planner; macros; study ;;
+    *) echo "unknown section: $section (planner, macros, study, all)" >&2; exit 2 ;;
+  esac
+done

@@ -1,0 +1,136 @@
+"""``macrogen demo``: the whole pipeline on the shipped files and a generated instance.
+
+Parse ``saes.lp``, compose ``paper.macros``, write the macro encoding, generate an instance of
+the articulated-object domain, and plan it with SAES and with MAES side by side; the macro
+plan is expanded into simple actions and both plans are replayed by the reference simulator.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from macrogen.domains import articulated
+from macrogen.errors import InputError
+from macrogen.fileio import write_atomic
+from macrogen.pipeline import compile_macros
+from macrogen.plan import Plan, plan
+
+BASE = "encodings/base/saes.lp"
+SYMMETRY = "encodings/base/saes_symmetry.lp"
+BOUND = "encodings/base/saes_bound.lp"
+MACROS = "encodings/macros/paper.macros"
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "demo",
+        help="the pipeline on the shipped encodings and a generated instance",
+        description="Parse encodings/base/saes.lp, compose encodings/macros/paper.macros, "
+        "write the macro encoding, generate an instance, and plan it with SAES and MAES.",
+    )
+    p.add_argument("--root", default=".", help="the checkout (default: the current directory)")
+    p.add_argument("--out", default="demo-out", help="where to write (default: demo-out)")
+    p.add_argument("--links", type=int, default=6)
+    p.add_argument("--angles", type=int, default=4)
+    p.add_argument("--seed", type=int, default=3)
+    p.add_argument("--timeout", type=float, default=120.0, help="per plan, seconds")
+    p.set_defaults(run=run)
+
+
+def _say(text: str = "") -> None:
+    sys.stdout.write(text + "\n")
+    sys.stdout.flush()
+
+
+def run(args: argparse.Namespace) -> int:
+    root = Path(args.root)
+    for rel in (BASE, SYMMETRY, BOUND, MACROS):
+        if not (root / rel).is_file():
+            raise InputError(f"{root / rel}: not found (run the demo from the checkout)")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    base = [str(root / BASE), str(root / SYMMETRY)]
+
+    _say(f"1. Parse {BASE} (with the symmetry breaking of {SYMMETRY})")
+    compiled = compile_macros(base, str(root / MACROS))
+    for a in compiled.domain.actions:
+        _say(
+            f"   {a}: {len(a.pre) + len(a.pre_neg)} preconditions, "
+            f"{len(a.add) + len(a.conditional)} adds, {len(a.delete)} deletes"
+        )
+
+    _say(f"\n2. Compose {MACROS} with the published formulas")
+    for c in compiled.compositions:
+        m = c.macro
+        _say(f"   {m.spec_text()}")
+        _say(f"     pre {', '.join(map(str, m.schema.pre))}")
+        _say(f"     add {', '.join(map(str, m.schema.add))}")
+        _say(f"     del {', '.join(map(str, m.schema.delete))}")
+
+    maes = out / "maes.lp"
+    write_atomic(maes, compiled.text(name=str(maes)))
+    _say(f"\n3. Write the macro encoding: {maes}")
+
+    ((rel, inst),) = articulated.generate("extended", [args.links], [args.angles], 1, args.seed)
+    instance = out / "instance.lp"
+    write_atomic(instance, articulated.write_instance(inst))
+    optimum = articulated.extended_optimum(inst)
+    _say(
+        f"\n4. Generate an object of {args.links} links at {args.angles} angles: {instance} "
+        f"(its optimum, by the domain's own dynamic program: {optimum} simple steps)"
+    )
+
+    _say("\n5. Plan with SAES and with MAES (incremental, from the admissible lower bound)")
+    runs = [
+        ("SAES", [*base, str(root / BOUND)], {}),
+        ("MAES", [str(maes), str(root / BOUND)], {"setup": "1"}),
+    ]
+    results: list[tuple[str, Plan, float]] = []
+    for name, files, constants in runs:
+        t0 = time.monotonic()
+        result = plan(
+            files,
+            [str(instance)],
+            mode="incremental",
+            start_horizon="auto",
+            timeout=args.timeout,
+            constants=constants,
+        )
+        results.append((name, result, time.monotonic() - t0))
+    _say(f"   {'':6}{'status':>9}{'steps':>7}{'simple steps':>14}{'time':>9}{'optimal':>9}")
+    for name, result, seconds in results:
+        simple = len(result.expanded) if result.solved else "-"
+        steps = result.length if result.solved else "-"
+        _say(
+            f"   {name:6}{result.status:>9}{steps!s:>7}{simple!s:>14}{seconds:>8.2f}s"
+            f"{'yes' if result.optimal else 'no':>9}"
+        )
+
+    name, maes_plan, _ = results[1]
+    if maes_plan.solved:
+        _say("\n6. The MAES plan, each macro step expanded into its simple actions")
+        for st in maes_plan.steps:
+            line = f"   {st.step:>2}  {st}"
+            if st.expands_to:
+                line += "\n       = " + " ; ".join(
+                    f"{a}({','.join(map(str, xs))})" for a, xs in st.expands_to
+                )
+            _say(line)
+
+    _say("\n7. Replay both plans in the reference simulator (Python, independent of ASP)")
+    status = 0
+    for name, result, _ in results:
+        if not result.solved:
+            _say(f"   {name}: no plan within {args.timeout:.0f} s")
+            status = 1
+            continue
+        check = articulated.validate_plan(inst, [s.to_json() for s in result.steps])
+        verdict = "valid, reaches the goal" if check.ok else f"INVALID: {check}"
+        _say(f"   {name}: {verdict}")
+        if not check.ok:
+            status = 1
+    _say(f"\nFiles in {out}/: maes.lp, instance.lp. Next: docs/cli.md, README.md.")
+    return status
