@@ -365,8 +365,20 @@ class _Composer:
             and isinstance(c.right, Var)
         ]
 
+        strict = [
+            (c.left.name, c.right.name)
+            for c in action.static
+            if isinstance(c, Cmp)
+            and c.op in ("<", ">")
+            and isinstance(c.left, Var)
+            and isinstance(c.right, Var)
+        ]
+
         def consistent(trial: dict[str, Term]) -> bool:
-            return not any(x in trial and y in trial and trial[x] == trial[y] for x, y in diseq)
+            """No binding may make two arguments that must differ one term."""
+            return not any(
+                x in trial and y in trial and trial[x] == trial[y] for x, y in (*diseq, *strict)
+            )
 
         def unify(need: Atom, have: Atom, reason: str) -> None:
             if need.pred != have.pred or len(need.args) != len(have.args) or need.neg != have.neg:
@@ -402,6 +414,19 @@ class _Composer:
                             continue
                         shown = have if kind == "pre" else f"not {have}"
                         unify(need, have, f"shares {shown} with {b.action.name}")
+        # static relations persist too: connected(J,L1) ties the joint to a link already
+        # bound (a type such as floor(F) ties nothing)
+        for need in _static_atoms(action.static):
+            if len(need.args) < 2:
+                continue
+            for b in bound:
+                for have in _static_atoms(b.schema.static):
+                    anchored = any(
+                        isinstance(n, Var) and binding.get(n.name) == h
+                        for n, h in zip(need.args, have.args, strict=False)
+                    )
+                    if anchored:
+                        unify(need, have, f"shares {have} with {b.action.name}")
         args: list[Term] = []
         chosen: list[str] = []
         for p in action.params:
@@ -1149,6 +1174,10 @@ class _Composer:
 
 
 # ---------------------------------------------------------------------------------------------
+
+
+def _static_atoms(static: Sequence[BodyLit]) -> list[Atom]:
+    return [s.atom for s in static if isinstance(s, Lit) and s.sign == POS]
 
 
 def _same_pred(a: Atom, b: Atom) -> bool:

@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from macrogen import __version__
+from macrogen._version import __version__
 from macrogen.asp import parse_sources
 from macrogen.compose import Composition
 from macrogen.errors import CompositionError
