@@ -1,0 +1,126 @@
+"""The one-shot to multi-shot derivation: placement of each kind of rule, exactness on the
+shipped and corpus encodings (same optimal lengths as one-shot solving), refusals."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import clingo
+import pytest
+
+from macrogen.asp import parse_sources
+from macrogen.errors import ClassificationError
+from macrogen.incremental import to_multishot
+from macrogen.timing import analyse
+
+ROOT = Path(__file__).resolve().parent.parent
+CORPUS = ROOT / "tests/data/corpus"
+
+
+def derive(text: str) -> str:
+    parsed = parse_sources([("enc.lp", text)])
+    return to_multishot(parsed, analyse(parsed)).text()
+
+
+def parts(text: str) -> dict[str, list[str]]:
+    out: dict[str, list[str]] = {}
+    current = ""
+    for line in text.splitlines():
+        if line.startswith("#program"):
+            current = line.split()[1].split("(")[0].rstrip(".")
+            out[current] = []
+        elif line.strip() and current:
+            out[current].append(line.strip())
+    return out
+
+
+def test_each_rule_goes_to_its_part() -> None:
+    text = derive(
+        """
+        obj(1..2).
+        { a(X,T) } :- obj(X), time(T), T < timemax, f(X,T).
+        f(X,T+1) :- a(X,T).
+        f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T).
+        busy(T) :- a(_,T).
+        blocked(X,T) :- obj(X), time(T), not f(X,T).
+        :- obj(X), blocked(X,T), time(T), T > 0, f(X,T-1), not busy(T-1).
+        :- goal(X), not f(X,timemax).
+        :- time(T), #count{ X : f(X,T) } > timemax - T.
+        """
+    )
+    p = parts(text)
+    assert "obj(1..2)." in p["base"]
+    assert "blocked(X,0) :- obj(X), not f(X,0)." in p["base"]
+    assert "{ a(X,t-1) } :- obj(X), f(X,t-1)." in p["step"]
+    assert "f(X,t) :- f(X,t-1), not a(X,t-1)." in p["step"]
+    assert "busy(t-1) :- a(_,t-1)." in p["step"]
+    assert "blocked(X,t) :- obj(X), not f(X,t)." in p["step"]
+    assert ":- goal(X), not f(X,t), query(t)." in p["check"]
+    assert any(r.startswith(":- T = 0..t") and "query(t)" in r for r in p["check"])
+
+
+@pytest.mark.parametrize(
+    ("encoding", "instance"),
+    [
+        (ROOT / "encodings/base/saes.lp", None),
+        (CORPUS / "gripper_exceptions.lp", CORPUS / "gripper_instance.lp"),
+        (CORPUS / "blocks_strongneg.lp", CORPUS / "blocks_instance.lp"),
+        (CORPUS / "lift_aggregate.lp", CORPUS / "lift_instance.lp"),
+    ],
+)
+def test_the_derived_form_has_the_same_optimum(
+    encoding: Path, instance: Path | None, tmp_path: Path
+) -> None:
+    if instance is None:
+        from macrogen.domains import articulated as A
+
+        ((_, inst),) = A.generate("extended", [4], [4], 1, 3)
+        instance = tmp_path / "inst.lp"
+        instance.write_text(A.write_instance(inst))
+    parsed = parse_sources(
+        [(str(encoding), encoding.read_text()), (str(instance), instance.read_text())]
+    )
+    tm = analyse(parsed)
+    derived = to_multishot(parsed, tm, [str(encoding)]).text()
+
+    def one_shot(h: int) -> bool:
+        ctl = clingo.Control(["-c", f"{tm.horizon}={h}", "--warn=none"])
+        ctl.load(str(encoding))
+        ctl.load(str(instance))
+        ctl.ground([("base", [])])
+        return bool(ctl.solve().satisfiable)
+
+    ctl = clingo.Control(["--warn=none"])
+    ctl.add("base", [], derived)
+    ctl.load(str(instance))
+    ctl.ground([("base", [])])
+    for h in range(16):
+        if h:
+            ctl.ground([("step", [clingo.Number(h)])])
+        ctl.ground([("check", [clingo.Number(h)])])
+        query = clingo.Function("query", [clingo.Number(h)])
+        ctl.assign_external(query, True)
+        incremental = bool(ctl.solve().satisfiable)
+        ctl.release_external(query)
+        assert incremental == one_shot(h), h
+        if incremental:
+            return
+    raise AssertionError("no plan within 15 steps")
+
+
+@pytest.mark.parametrize(
+    ("rule", "message"),
+    [
+        ("seen(T) :- f(T), time(T), T = timemax.", "derives an atom"),
+        (":- f(T), time(T), T < timemax, a(T+2).", "reads a time point after T+1"),
+        ("g(3) :- f(3).", "names the time step 3"),
+    ],
+)
+def test_what_cannot_be_placed_is_refused(rule: str, message: str) -> None:
+    text = (
+        "{ a(T) } :- time(T), T < timemax.\nf(T+1) :- a(T).\n"
+        f"f(T+1) :- f(T), time(T), T < timemax.\n{rule}\n"
+    )
+    with pytest.raises(ClassificationError) as err:
+        derive(text)
+    assert message in str(err.value)

@@ -1,0 +1,272 @@
+"""The planner, against oracles that share none of its code: the simple model's closed-form
+optimum, the extended model's dynamic-programming optimum and the reference simulator
+(macrogen.domains.articulated), and the two solving modes against each other."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from macrogen.cli import main
+from macrogen.domains import articulated as A
+from macrogen.errors import InputError
+from macrogen.plan import plan
+
+ROOT = Path(__file__).resolve().parent.parent
+BASE = ROOT / "encodings/base"
+GEN = ROOT / "encodings/generated"
+CORPUS = ROOT / "tests/data/corpus"
+SAES, STANDARD = str(BASE / "saes.lp"), str(BASE / "standard.lp")
+KNOWLEDGE = [str(BASE / "saes_symmetry.lp"), str(BASE / "saes_bound.lp")]
+
+
+def write(tmp_path: Path, inst: A.Instance, name: str = "inst.lp") -> str:
+    path = tmp_path / name
+    path.write_text(A.write_instance(inst))
+    return str(path)
+
+
+def simple_instances(links: int, angles: int, count: int, seed: int) -> list[A.Instance]:
+    return [i for _, i in A.generate("simple", [links], [angles], count, seed)]
+
+
+def extended_instances(links: int, angles: int, count: int, seed: int) -> list[A.Instance]:
+    return [i for _, i in A.generate("extended", [links], [angles], count, seed)]
+
+
+def replay(inst: A.Instance, result) -> A.Validation:  # type: ignore[no-untyped-def]
+    return A.validate_plan(inst, [s.to_json() for s in result.steps])
+
+
+# ---------------------------------------------------------------------------------------------
+# optimal lengths against the closed form and the dynamic program
+
+
+@settings(
+    max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    links=st.integers(2, 5),
+    angles=st.sampled_from([2, 3, 4, 6]),
+    seed=st.integers(0, 10_000),
+)
+def test_standard_optimum_is_the_closed_form(
+    tmp_path: Path, links: int, angles: int, seed: int
+) -> None:
+    (inst,) = simple_instances(links, angles, 1, seed)
+    result = plan(STANDARD, write(tmp_path, inst), mode="incremental", timeout=60)
+    assert result.solved and result.optimal
+    assert result.length == A.simple_optimum(inst)
+    assert replay(inst, result).ok
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_saes_optimum_is_the_dynamic_program(tmp_path: Path, seed: int) -> None:
+    for inst in extended_instances(3, 4, 2, seed):
+        result = plan(SAES, write(tmp_path, inst), mode="incremental", timeout=60)
+        assert result.solved and result.optimal
+        assert result.length == A.extended_optimum(inst)
+        assert replay(inst, result).ok
+
+
+def test_restart_and_incremental_agree(tmp_path: Path) -> None:
+    for inst in extended_instances(3, 4, 3, 11) + extended_instances(3, 6, 2, 11):
+        path = write(tmp_path, inst)
+        lengths = {
+            mode: plan(SAES, path, mode=mode, timeout=60).length
+            for mode in ("restart", "incremental")
+        }
+        assert lengths["restart"] == lengths["incremental"] == A.extended_optimum(inst)
+
+
+def test_knowledge_files_keep_the_optimum(tmp_path: Path) -> None:
+    """Symmetry breaking and the bound on the steps left keep every optimal plan length."""
+    for inst in extended_instances(5, 4, 4, 5) + extended_instances(4, 6, 2, 5):
+        path = write(tmp_path, inst)
+        result = plan([SAES, *KNOWLEDGE], path, start_horizon=0, timeout=120)
+        assert result.solved and result.optimal
+        assert result.length == A.extended_optimum(inst)
+        assert replay(inst, result).ok
+
+
+def test_standard_bound_keeps_the_optimum(tmp_path: Path) -> None:
+    for inst in simple_instances(8, 6, 3, 4):
+        path = write(tmp_path, inst)
+        result = plan([STANDARD, str(BASE / "standard_bound.lp")], path, timeout=60)
+        assert result.length == A.simple_optimum(inst)
+
+
+def test_auto_start_is_the_lower_bound_and_stays_optimal(tmp_path: Path) -> None:
+    for inst in extended_instances(4, 4, 4, 21):
+        path = write(tmp_path, inst)
+        result = plan([SAES, *KNOWLEDGE], path, start_horizon="auto", timeout=60)
+        assert result.lower_bound == A.extended_lower_bound(inst)
+        assert result.stats["start_horizon"] == result.lower_bound
+        assert result.length == A.extended_optimum(inst) and result.optimal
+
+
+def test_a_user_start_horizon_is_not_called_optimal(tmp_path: Path) -> None:
+    (inst,) = extended_instances(3, 4, 1, 8)
+    opt = A.extended_optimum(inst)
+    result = plan(SAES, write(tmp_path, inst), start_horizon=opt)
+    assert result.solved and result.length == opt and not result.optimal
+
+
+def test_maes_plans_expand_to_valid_plans_of_at_most_as_many_steps(tmp_path: Path) -> None:
+    """The generated encodings on a test set: MAES plans, expanded, are valid plans of the
+    simulator and no longer (in steps) than SAES's; MAES-only may find none (it has no simple
+    actions), and its plans are valid too."""
+    found_only = 0
+    # small objects: the plain encodings refute horizons slowly from 4 links on (the
+    # benchmark runs the large sets)
+    for inst in extended_instances(3, 4, 5, 17) + extended_instances(3, 6, 3, 17):
+        path = write(tmp_path, inst)
+        base = plan(SAES, path, start_horizon="auto", timeout=60)
+        macro = plan(str(GEN / "maes.lp"), path, start_horizon="auto", timeout=60)
+        assert base.solved and macro.solved and macro.optimal
+        assert macro.length <= base.length == A.extended_optimum(inst)
+        assert replay(inst, macro).ok, replay(inst, macro)
+        # a macro-only plan, when there is one, takes no more steps than the simple one
+        only = plan(str(GEN / "maes_only.lp"), path, start_horizon="auto", max_horizon=base.length)
+        if only.solved:
+            found_only += 1
+            assert replay(inst, only).ok
+            assert all(s.expands_to for s in only.steps)
+    assert found_only > 0
+
+
+def test_satisficing_returns_a_valid_plan_and_its_gap(tmp_path: Path) -> None:
+    (inst,) = extended_instances(5, 4, 1, 2)
+    result = plan(SAES, write(tmp_path, inst), satisficing=True, start_horizon="auto", timeout=60)
+    assert result.solved and replay(inst, result).ok
+    assert result.length >= A.extended_optimum(inst)
+    assert result.lower_bound == A.extended_lower_bound(inst)
+    steps = [s.step for s in result.steps]
+    assert steps == list(range(len(steps)))  # idle steps dropped
+
+
+def test_no_plan_up_to_the_bound(tmp_path: Path) -> None:
+    (inst,) = extended_instances(4, 4, 1, 3)
+    opt = A.extended_optimum(inst)
+    result = plan(SAES, write(tmp_path, inst), max_horizon=opt - 1)
+    assert result.status == "no_plan" and result.exit_status == 1
+    assert result.stats["horizons"] == opt  # 0 .. opt-1, each refuted
+
+
+def test_time_out_is_a_status(tmp_path: Path) -> None:
+    (inst,) = extended_instances(8, 12, 1, 1)
+    result = plan(SAES, write(tmp_path, inst), timeout=0.5)
+    assert result.status == "timeout" and result.exit_status == 3
+
+
+# ---------------------------------------------------------------------------------------------
+# other people's encodings, one-shot and multi-shot
+
+
+@pytest.mark.parametrize(
+    ("encoding", "instance", "length"),
+    [
+        ("gripper_exceptions.lp", "gripper_instance.lp", 5),
+        ("blocks_strongneg.lp", "blocks_instance.lp", 2),
+        ("lift_aggregate.lp", "lift_instance.lp", 6),
+    ],
+)
+@pytest.mark.parametrize("mode", ["restart", "incremental"])
+def test_corpus_encodings_plan(encoding: str, instance: str, length: int, mode: str) -> None:
+    result = plan(str(CORPUS / encoding), str(CORPUS / instance), mode=mode)
+    assert result.solved and result.optimal and result.length == length
+
+
+def test_a_multishot_encoding_plans_as_written(tmp_path: Path) -> None:
+    for inst in extended_instances(3, 4, 3, 31):
+        path = write(tmp_path, inst)
+        one = plan(SAES, path)
+        for mode in ("incremental", "restart"):
+            multi = plan(str(GEN / "saes.incremental.lp"), path, mode=mode)
+            assert multi.length == one.length
+            assert replay(inst, multi).ok
+
+
+# ---------------------------------------------------------------------------------------------
+# the command line
+
+
+def run_cli(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_json_output_and_exit_status(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (inst,) = extended_instances(3, 4, 1, 4)
+    code, out, _ = run_cli(["plan", SAES, write(tmp_path, inst), "--json"], capsys)
+    data = json.loads(out)
+    assert code == 0
+    assert set(data) >= {"status", "optimal", "length", "plan", "stats"}
+    assert set(data["stats"]) >= {"ground_s", "solve_s", "total_s", "horizons"}
+    assert data["status"] == "solved" and data["length"] == A.extended_optimum(inst)
+    step = data["plan"][0]
+    assert set(step) == {"step", "action", "args"} and all(isinstance(a, int) for a in step["args"])
+
+
+def test_macro_steps_carry_their_expansion_in_json(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (inst,) = extended_instances(4, 4, 1, 9)
+    code, out, _ = run_cli(["plan", str(GEN / "maes.lp"), write(tmp_path, inst), "--json"], capsys)
+    steps = json.loads(out)["plan"]
+    macros = [s for s in steps if "expands_to" in s]
+    assert code == 0 and macros
+    assert all({"action", "args"} == set(e) for s in macros for e in s["expands_to"])
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["plan", "nope.lp", "x.lp"], "nope.lp: no such encoding"),
+        (["plan", SAES, str(CORPUS / "gripper_instance.lp")], "the encoding reads"),
+        (["plan", STANDARD, str(CORPUS / "blocks_instance.lp")], "the encoding reads"),
+        (["plan", SAES, "x.lp", "--start-horizon", "soon"], "--start-horizon takes a number"),
+        (["plan", SAES, "x.lp", "--const", "span"], "--const takes NAME=VALUE"),
+    ],
+)
+def test_bad_input_is_one_line(
+    args: list[str], message: str, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    (tmp_path / "x.lp").write_text("time(0..timemax). #const timemax = 1.")
+    args = [str(tmp_path / a) if a == "x.lp" else a for a in args]
+    code, _, err = run_cli(args, capsys)
+    assert code == 2
+    assert message in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+def test_syntax_error_gives_clingo_location(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    bad = tmp_path / "bad.lp"
+    bad.write_text("p(X :- q.\n")
+    code, _, err = run_cli(["plan", str(bad), str(CORPUS / "gripper_instance.lp")], capsys)
+    assert code == 2 and err.startswith(f"{bad}:1:5: syntax error")
+
+
+def test_unknown_mode_is_a_usage_error() -> None:
+    done = subprocess.run(
+        [sys.executable, "-m", "macrogen", "plan", SAES, "x.lp", "--mode", "sometimes"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 2 and "invalid choice: 'sometimes'" in done.stderr
+    assert "Traceback" not in done.stderr
+
+
+def test_a_constant_for_the_horizon_is_refused(tmp_path: Path) -> None:
+    (inst,) = extended_instances(3, 4, 1, 4)
+    with pytest.raises(InputError):
+        plan(SAES, write(tmp_path, inst), constants={"timemax": "3"})
