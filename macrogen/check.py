@@ -1608,6 +1608,19 @@ def check(
             total.states += s.states
             total.transitions += s.transitions
             total.differences += s.differences
+    if not setup.maps:
+        raise InputError(
+            "the macro encoding has no macros (no %@macro directive; give --spec for a "
+            "hand-written one): there is nothing to check",
+            SourceLocation(macro_files[0]),
+        )
+    macro_states = sum(s.transitions for s in summaries.values() if s.kind == "macro")
+    if macro_states == 0 and not any(r.differences for r in results):
+        raise InputError(
+            "no macro transition could be compared on these instances (no state met applies "
+            "a macro or its sequence: instances of another domain?)",
+            SourceLocation(files[0]),
+        )
     counterexamples = [cx for r in results for cx in r.counterexamples]
     return EquivalenceReport(
         base_files,

@@ -39,11 +39,10 @@ def _command_modules() -> list[str]:
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse, but usage errors exit with 2 and one line (argparse prints usage too)."""
+    """argparse, but a usage error is one line (argparse prints the usage first)."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.print_usage(sys.stderr)
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -627,9 +627,32 @@ class _Composer:
             )
         return self.spec.params
 
+    def _subtypes(self) -> set[tuple[str, str]]:
+        """(sub, super) pairs of unary static predicates, from rules such as
+        ``location(B) :- block(B).`` (closed transitively)."""
+        pairs: set[tuple[str, str]] = set()
+        for st in self.domain.statements:
+            r = st.rule
+            if r is None or not isinstance(r.head, Atom) or len(r.head.args) != 1:
+                continue
+            lits = [b for b in r.body if isinstance(b, Lit) and b.sign == POS]
+            if len(lits) == 1 and len(lits[0].atom.args) == 1 and lits[0].atom.args == r.head.args:
+                pairs.add((lits[0].atom.pred, r.head.pred))
+        changed = True
+        while changed:
+            changed = False
+            for a, b in list(pairs):
+                for c, d in list(pairs):
+                    if b == c and (a, d) not in pairs:
+                        pairs.add((a, d))
+                        changed = True
+        return pairs
+
     def _check_types(self, steps: list[_Bound]) -> None:
-        """A macro variable bound to parameters of two different unary static types (a gripper
-        in one step, a ball in another) is a binding mistake."""
+        """A macro variable bound to parameters of two unrelated unary static types (a gripper
+        in one step, a ball in another) is a binding mistake; a block that is also a location
+        (``location(B) :- block(B).``) is not."""
+        related = self._subtypes()
         types: dict[str, tuple[str, str]] = {}
         for b in steps:
             for p, a in zip(b.action.params, b.args, strict=True):
@@ -643,7 +666,13 @@ class _Composer:
                         and s.atom.args[0] == Var(p)
                     ):
                         seen = types.get(a.name)
-                        if seen is not None and seen[0] != s.atom.pred:
+                        kinds = (seen[0], s.atom.pred) if seen is not None else None
+                        if (
+                            kinds is not None
+                            and kinds[0] != kinds[1]
+                            and kinds not in related
+                            and kinds[::-1] not in related
+                        ):
                             raise SpecError(
                                 f"macro '{self.name}': {a.name} is a {seen[0]} in {seen[1]} "
                                 f"and a {s.atom.pred} in {b.action.name}",

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 from macrogen.compose import Composition, compose_all
 from macrogen.emit import emit
+from macrogen.errors import SourceLocation, SpecError
 from macrogen.fileio import read_text
 from macrogen.model import Domain
 from macrogen.parse import load_domain
@@ -42,5 +43,8 @@ def compile_macros(base: str | Sequence[str], spec: str) -> Compiled:
     files = [base] if isinstance(base, str) else list(base)
     sources = {f: read_text(f, "encoding") for f in files}
     domain = load_domain(files)
-    comps = compose_all(domain, read_spec(spec))
+    specs = read_spec(spec)
+    if not specs:
+        raise SpecError("the specification defines no macro", SourceLocation(spec))
+    comps = compose_all(domain, specs)
     return Compiled(domain, tuple(comps), spec, sources)

@@ -25,11 +25,12 @@ import clingo
 
 from macrogen.asp import Parsed, parse_program
 from macrogen.errors import EncodingSyntaxError, InputError, SourceLocation
+from macrogen.fileio import read_text
 from macrogen.incremental import QUERY, to_multishot
 from macrogen.memory import peak_rss_kib
 from macrogen.timing import Key, TimeModel, analyse, offset_in
 
-__all__ = ["MODES", "Plan", "PlanStep", "Program", "load_program", "plan"]
+__all__ = ["MODES", "Plan", "PlanStep", "Program", "clingo_error", "load_program", "plan"]
 
 MODES = ("incremental", "restart")
 Value = int | str
@@ -126,6 +127,8 @@ def load_program(
 ) -> Program:
     enc = _paths(encoding)
     inst = _paths(instances)
+    for f in inst:
+        read_text(f, "instance")  # a missing instance is named as one
     parsed = parse_program(enc + inst)
     if not any(s.kind != "program" for s in parsed.statements if s.location.file in enc):
         raise InputError("the encoding holds no rules", SourceLocation(enc[0]))
@@ -273,6 +276,8 @@ def _solve(ctl: clingo.Control, clock: _Clock, budget: float | None) -> tuple[st
     left = clock.left()
     if budget is not None:
         left = budget if left is None else min(left, budget)
+    if left is not None and left <= 0:
+        return "timeout", []  # clingo would read a negative wait as "wait for ever"
     t0 = time.monotonic()
     with ctl.solve(on_model=on_model, async_=True) as handle:  # type: ignore[union-attr]
         done = handle.wait(left) if left is not None else handle.wait()
@@ -326,6 +331,9 @@ class _Incremental:
             parts.append(("step", [clingo.Number(self.grounded)]))
         parts.append(("check", [clingo.Number(h)]))
         _ground(self.ctl, parts, self.clock, self.messages)
+        _check_defined(self.messages, self.program)  # the steps read statics too
+        if self.clock.expired():
+            raise _Timeout  # grounding cannot be interrupted; do not start to solve
         query = clingo.Function(QUERY, [clingo.Number(h)])
         self.ctl.assign_external(query, True)
         outcome = _solve(self.ctl, self.clock, budget)
@@ -420,6 +428,8 @@ def plan(
         raise InputError(f"unknown mode '{mode}' (expected one of {', '.join(MODES)})")
     if threads < 1:
         raise InputError("threads must be at least 1")
+    if timeout is not None and timeout <= 0:
+        raise InputError(f"the timeout must be positive, not {timeout:g}")
     clock = _Clock(timeout)
     prog = program or load_program(encoding, instance)
     lower = _lower_bound(prog) if start_horizon == "auto" else None
@@ -434,8 +444,13 @@ def plan(
         raise InputError(f"the maximum horizon {bound} is below the start horizon {start}")
     options = _base_options(threads, configuration)
     for name, value in (constants or {}).items():
-        if not name.isidentifier() or name == prog.tm.horizon:
-            raise InputError(f"cannot set the constant '{name}'")
+        if name == prog.tm.horizon:
+            raise InputError(
+                f"the horizon constant {name} is the planner's own: use --max-horizon or "
+                "--start-horizon"
+            )
+        if not name.isidentifier():
+            raise InputError(f"'{name}' is not a constant's name")
         options += ["-c", f"{name}={value}"]
     trace: list[list[Any]] = []
     try:

@@ -20,7 +20,6 @@ import csv
 import io
 import json
 import os
-import tempfile
 from collections import defaultdict
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -30,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 
 from macrogen.bench.store import Record
 from macrogen.errors import InputError, SourceLocation
+from macrogen.fileio import atomic_output
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -410,14 +410,5 @@ def save_cactus(figure: Figure, path: str | os.PathLike[str]) -> None:
             f"(use one of {', '.join(sorted(supported))})",
             SourceLocation(str(p)),
         )
-    directory = p.parent if str(p.parent) else Path(".")
-    if not directory.is_dir():
-        raise InputError("the output directory does not exist", SourceLocation(str(directory)))
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            figure.savefig(handle, format=fmt)
-        os.replace(tmp, p)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_output(p, binary=True) as handle:
+        figure.savefig(handle, format=fmt)

@@ -719,7 +719,7 @@ def test_slurm_job_runs_and_collects(
         subprocess.run(["bash", str(job / "job.sbatch")], env=env, check=True, capture_output=True)
     assert [result_path(job, i).exists() for i in (1, 2, 3, 4)] == [True, True, False, True]
     code, out, err = run_cli(["bench", "--collect", str(job), "--db", str(db)], capsys)
-    assert code == 0 and "3 rows added" in out and "1 tasks have no result yet: 3" in err
+    assert code == 0 and "3 rows added" in out and "1 task has no result yet: 3" in err
     with Store.create_or_open(db) as store:
         assert collect(job, store).added == 0
         statuses = sorted((r.encoding, r.instance, r.status) for r in store.records())
@@ -735,7 +735,7 @@ def test_slurm_job_runs_and_collects(
          str(tmp_path / "job2"), "--planner", shlex.join(fake), "--db", str(db)],
         capsys,
     )  # fmt: skip
-    assert code == 0 and "1 tasks (3 already in" in out
+    assert code == 0 and "1 task (3 already in" in out
 
 
 def test_slurm_refuses_a_used_directory_and_changed_files(tmp_path: Path, fake: list[str]) -> None:

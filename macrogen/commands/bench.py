@@ -229,7 +229,8 @@ def _emit(args: argparse.Namespace) -> int:
     todo = pending_tasks(tasks, stored, _retry(args.retry))
     script = emit_slurm(todo, args.emit_slurm, _planner(args), sbatch_options=args.sbatch)
     skipped = len(tasks) - len(todo)
-    print(f"{len(todo)} tasks ({skipped} already in {args.db}) -> sbatch {script}")
+    noun = "task" if len(todo) == 1 else "tasks"
+    print(f"{len(todo)} {noun} ({skipped} already in {args.db}) -> sbatch {script}")
     return 0
 
 
@@ -241,7 +242,9 @@ def _collect(args: argparse.Namespace) -> int:
         shown = ", ".join(map(str, summary.missing[:20]))
         more = " ..." if len(summary.missing) > 20 else ""
         print(
-            f"macrogen bench: {len(summary.missing)} tasks have no result yet: {shown}{more}",
+            f"macrogen bench: {len(summary.missing)} "
+            f"{'task has' if len(summary.missing) == 1 else 'tasks have'} no result yet: "
+            f"{shown}{more}",
             file=sys.stderr,
         )
     return 0

@@ -14,11 +14,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser(
         "compose",
         help="compose macros and write the macro encoding",
-        description="Compose the macros of SPEC over the actions of BASE with the published "
+        description="Compose the macros of SPEC over the actions of BASE (one or several "
+        "files, e.g. saes.lp saes_symmetry.lp) with the published "
         "formulas and write the macro encoding (macros added to the simple actions, or "
         "replacing them with --only-macros), one-shot or multi-shot (--incremental).",
     )
-    p.add_argument("base", help="the base encoding")
+    p.add_argument("base", nargs="+", help="the base encoding (several files: one program)")
     p.add_argument("spec", help="the macro specification")
     p.add_argument("--out", required=True, metavar="OUT.lp", help="where to write the encoding")
     p.add_argument("--only-macros", action="store_true", help="drop the simple actions")

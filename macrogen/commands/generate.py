@@ -71,7 +71,8 @@ def run(args: argparse.Namespace) -> int:
         write_atomic(path, write_instance(inst))
     classes = len(instances) // args.per_class
     print(
-        f"wrote {len(instances)} {args.model} instances to {out} "
+        f"wrote {len(instances)} {args.model} "
+        f"instance{'' if len(instances) == 1 else 's'} to {out} "
         f"({classes} {'class' if classes == 1 else 'classes'} of {args.per_class}, "
         f"seed {args.seed})"
     )
@@ -103,7 +104,7 @@ def _angle_counts(text: str) -> list[int]:
     for count in values:
         if count < 2 or 360 % count:
             raise argparse.ArgumentTypeError(
-                f"{count} angles do not divide 360 degrees (need n >= 2 with 360 % n == 0)"
+                f"{count} is not a number of angles: it must be at least 2 and divide 360"
             )
     return values
 
