@@ -1,0 +1,224 @@
+"""``macrogen suggest``: macros worth composing, from solved plans or from the encoding alone.
+
+The output is a macro specification (``macrogen compose ENCODING OUT.macros`` reads it as it
+is), with a comment per suggestion saying why it is there; ``--json`` prints the suggestions
+as a JSON list instead, best first. See docs/suggest.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from macrogen.errors import InputError
+from macrogen.fileio import write_atomic
+from macrogen.parse import load_domain
+from macrogen.plan import MODES
+from macrogen.spec import read_spec
+from macrogen.suggest import (
+    RANKINGS,
+    PlanTrace,
+    Suggestions,
+    evaluate,
+    instance_files,
+    read_plans,
+    render_spec,
+    solve_plans,
+    suggest,
+    to_json,
+)
+
+__all__ = ["register", "run"]
+
+
+def register(sub: Any) -> None:
+    """Add the ``suggest`` sub-command to ``sub``."""
+    p = sub.add_parser(
+        "suggest",
+        help="suggest macros from solved plans or from the dependency graph",
+        description="Suggest macros for ENCODING: sequences of steps frequent in solved plans "
+        "(--plans, or --instances solved first), counted with their argument sharing; or, "
+        "with neither, chains of the dependency graph with inferred bindings. Each suggestion "
+        "is composed, its arity and ground size estimated, and ranked by a score that says "
+        "why. The output is a macro specification that `macrogen compose` reads.",
+    )
+    p.add_argument("encoding", help="the encoding whose actions the macros compose")
+    source = p.add_mutually_exclusive_group()
+    source.add_argument(
+        "--plans",
+        action="append",
+        metavar="PATH",
+        help="plan JSON files (macrogen plan --json), or directories of them (repeatable)",
+    )
+    source.add_argument(
+        "--instances",
+        action="append",
+        metavar="PATH",
+        help="instance files, or directories of *.lp / *.asp, to solve first (repeatable)",
+    )
+    p.add_argument(
+        "--add",
+        action="append",
+        default=[],
+        metavar="FILE",
+        help="one more encoding file for the planner, e.g. symmetry breaking (repeatable); "
+        "the macros are composed over ENCODING alone",
+    )
+    p.add_argument(
+        "--timeout",
+        type=float,
+        default=60.0,
+        metavar="S",
+        help="seconds per instance when solving (default 60)",
+    )
+    p.add_argument(
+        "--start-horizon",
+        default="auto",
+        metavar="N|auto",
+        help="the planner's first horizon (default auto: the domain's lower bound, else 0)",
+    )
+    p.add_argument("--mode", choices=MODES, default="incremental", help="the planner's mode")
+    p.add_argument(
+        "--save-plans",
+        metavar="DIR",
+        help="keep the plans found, one JSON file per instance, for --plans later",
+    )
+    p.add_argument(
+        "--max-length",
+        type=int,
+        default=3,
+        metavar="K",
+        help="longest macro, in steps (default 3; at least 2)",
+    )
+    p.add_argument(
+        "--max-arity",
+        type=int,
+        default=None,
+        metavar="A",
+        help="leave out macros with more than A parameters after composition",
+    )
+    p.add_argument(
+        "--min-count",
+        type=int,
+        default=2,
+        metavar="N",
+        help="leave out sequences occurring fewer than N times in the plans (default 2)",
+    )
+    p.add_argument("--top", type=int, default=10, metavar="N", help="suggestions shown (10)")
+    p.add_argument(
+        "--rank",
+        choices=RANKINGS,
+        default="alone",
+        help="'alone': each by what it saves by itself (default); 'together': each by what it "
+        "saves on top of those ranked above it, so that the top N make a set",
+    )
+    p.add_argument(
+        "--ground-on",
+        metavar="INSTANCE",
+        help="the instance that ground sizes are estimated on (default with --instances: the "
+        "largest instance file)",
+    )
+    p.add_argument(
+        "--evaluate",
+        metavar="SPEC",
+        help="score the macros of SPEC on the plans instead (in its order), e.g. to compare "
+        "them with the suggestions",
+    )
+    p.add_argument("--json", action="store_true", help="a JSON list of suggestions, best first")
+    p.add_argument("--out", metavar="FILE", help="write the specification (or JSON) here")
+    p.add_argument(
+        "--verbose",
+        action="store_true",
+        help="say on stderr what was left out and why, and how each instance went",
+    )
+    p.set_defaults(run=run)
+
+
+def _start(text: str) -> int | str:
+    if text == "auto":
+        return "auto"
+    try:
+        value = int(text)
+    except ValueError:
+        raise InputError(f"--start-horizon takes a number or 'auto', not '{text}'") from None
+    if value < 0:
+        raise InputError("--start-horizon must not be negative")
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.max_length < 2:
+        raise InputError(f"--max-length must be at least 2, not {args.max_length}")
+    if args.timeout is not None and args.timeout <= 0:
+        raise InputError(f"--timeout must be positive, not {args.timeout:g}")
+    if args.evaluate is not None and not (args.plans or args.instances):
+        raise InputError("--evaluate scores macros on plans: give --plans or --instances")
+    domain = load_domain([args.encoding])
+    ground_on: str | None = args.ground_on
+    if ground_on is not None and not Path(ground_on).is_file():
+        raise InputError(f"{ground_on}: no such instance file (--ground-on)")
+    plans: list[PlanTrace] | None = None
+    notes: list[str] = []
+    source = ""
+    if args.plans:
+        plans, notes = read_plans(args.plans, domain)
+        source = ", ".join(args.plans)
+        if not plans:
+            raise InputError(f"{source}: no solved plan in the plan files")
+    elif args.instances:
+        files = instance_files(args.instances)
+        if ground_on is None:
+            ground_on = str(max(files, key=lambda f: f.stat().st_size))
+
+        def progress(instance: str, status: str) -> None:
+            if args.verbose:
+                print(f"% {instance}: {status}", file=sys.stderr)
+
+        plans, notes = solve_plans(
+            [args.encoding, *args.add],
+            args.instances,
+            timeout=args.timeout,
+            start_horizon=_start(args.start_horizon),
+            mode=args.mode,
+            save_dir=args.save_plans,
+            on_result=progress,
+        )
+        source = ", ".join(args.instances)
+        if not plans:
+            raise InputError(
+                f"{source}: no instance was solved within {args.timeout:g} s, so there are no "
+                "plans to learn from"
+            )
+    if args.evaluate is not None:
+        result = evaluate(domain, plans, read_spec(args.evaluate), ground_on=ground_on)
+    else:
+        result = suggest(
+            domain,
+            plans,
+            max_length=args.max_length,
+            max_arity=args.max_arity,
+            min_count=args.min_count,
+            top=args.top,
+            ground_on=ground_on,
+            rank=args.rank,
+        )
+    for note in notes:
+        print(f"macrogen suggest: {note}", file=sys.stderr)
+    if args.verbose:
+        _report_dropped(result)
+    text = json.dumps(to_json(result), indent=1) + "\n" if args.json else render_spec(result)
+    if args.out:
+        write_atomic(args.out, text)
+        n = len(result.suggestions)
+        print(f"wrote {args.out}: {n} suggestion{'s' if n != 1 else ''}")
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def _report_dropped(result: Suggestions) -> None:
+    for d in result.dropped:
+        print(f"% left out {' ; '.join(d.steps)}: {d.reason}\n%   {d.spec}", file=sys.stderr)
