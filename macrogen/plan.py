@@ -432,7 +432,8 @@ def plan(
         raise InputError(f"the timeout must be positive, not {timeout:g}")
     clock = _Clock(timeout)
     prog = program or load_program(encoding, instance)
-    lower = _lower_bound(prog) if start_horizon == "auto" else None
+    # reported whatever the start, so that a satisficing plan says how far it may be off
+    lower = _lower_bound(prog)
     if start_horizon == "auto":
         start = lower or 0
     elif isinstance(start_horizon, int) and start_horizon >= 0:
