@@ -460,13 +460,13 @@ class _Composer:
         self.steps = steps
         self.params = self._head(steps)
         self._check_types(steps)
-        static = self._statics(steps)
+        # X != Y that a step requires: two literals that would meet only there never meet
         self.static_diseq = {
             frozenset((str(c.left), str(c.right)))
-            for c in static
+            for c in self._statics(steps)
             if isinstance(c, Cmp) and c.op == "!="
         }
-        static = []
+        static: list[BodyLit] = []
         pre: list[Atom] = []
         pre_neg: list[Atom] = []
         extra: list[BodyLit] = []

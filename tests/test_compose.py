@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from macrogen.compose import compose_all
 from macrogen.emit import emit
 from macrogen.errors import CompositionError, SpecError
-from macrogen.model import NOT, Atom, Cmp, Lit, Num, Sym, Var
+from macrogen.model import Cmp, Lit, Num, Var
 from macrogen.parse import load_domain, read_domain_text
 from macrogen.spec import parse_spec
 
@@ -202,12 +202,6 @@ def test_nested_macros_expand_in_place(saes) -> None:  # type: ignore[no-untyped
 
 # ---------------------------------------------------------------------------------------------
 # properties: the macro is its sequence
-
-
-def _macro_as_act(comp):  # type: ignore[no-untyped-def]
-    """The macro schema applied by a small interpreter of its own (pre, pre not, statics as
-    disequalities, adds and deletes under disequality conditions)."""
-    return comp.macro.schema
 
 
 def _term_value(t, binding):  # type: ignore[no-untyped-def]
@@ -434,8 +428,3 @@ def test_emitted_macro_equals_its_steps_under_clingo(data: st.DataObject) -> Non
         if result is not None:
             want[tuple(binding[p] for p in params)] = result
     assert got == want, spec
-
-
-# ---------------------------------------------------------------------------------------------
-# unused names kept out of the way of ruff
-_ = (Atom, Lit, NOT, Sym)
