@@ -31,6 +31,7 @@ planner() {
   bench $db incremental "" "saes-incremental=$B/saes.lp" $INST/planner-ext
   bench $db incremental "--start-horizon auto" "saes-best=$best" $INST/planner-ext
   bench $db incremental "--satisficing --start-horizon auto" "saes-satisficing=$B/saes.lp" $INST/planner-ext
+  bench $db incremental "--satisficing --start-horizon auto" "saes-satisficing-best=$best" $INST/planner-ext
   # each lever alone (and all together with two threads), on 5 and 6 links at 4 angles
   mkdir -p $INST/planner-levers
   cp -r $INST/planner-ext/5_4 $INST/planner-ext/6_4 $INST/planner-levers/
@@ -66,6 +67,10 @@ study() {
   # the study's procedure (restart from horizon 0) on the shipped encodings
   bench $db restart "" "Standard=$B/standard.lp" $INST/study-std
   bench $db restart "" "SAES=$B/saes.lp,MAES=$G/maes.lp,MAES-only=$G/maes_only.lp" $INST/study-ext
+  # and this project's planner with its knowledge files (docs/domain.md, "Planner knowledge")
+  bench $db incremental "--start-horizon auto" "Standard-best=$B/standard.lp+$B/standard_bound.lp" $INST/study-std
+  bench $db incremental "--start-horizon auto" "SAES-best=$B/saes.lp+$B/saes_symmetry.lp+$B/saes_bound.lp" $INST/study-ext
+  bench $db incremental "--start-horizon auto --const setup=1" "MAES-best=$G/maes_symmetry.lp+$B/saes_bound.lp" $INST/study-ext
   "$M" report --db $db --format markdown --output $OUT/study-report.md --plot $OUT/study-cactus.png
 }
 

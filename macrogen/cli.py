@@ -42,7 +42,7 @@ class _Parser(argparse.ArgumentParser):
     """argparse, but a usage error is one line (argparse prints the usage first)."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -20,6 +20,7 @@ import csv
 import io
 import json
 import os
+import statistics
 from collections import defaultdict
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -71,6 +72,7 @@ class Cell:
     solved: int
     coverage: float  # percent
     par10: float  # seconds
+    median: float | None = None  # seconds, of the solved runs; None when none solved
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -81,7 +83,11 @@ class Cell:
             "solved": self.solved,
             "coverage": self.coverage,
             "par10": self.par10,
+            "median_s": self.median,
         }
+
+    def metric(self, name: str) -> float | None:
+        return {"coverage": self.coverage, "par10": self.par10, "median": self.median}[name]
 
 
 def summarise_cell(
@@ -96,8 +102,16 @@ def summarise_cell(
     if count == 0:
         raise ValueError("a cell needs at least one run")
     par10 = (sum(solved_times) + sum(penalties)) / count
+    median = statistics.median(solved_times) if solved_times else None
     return Cell(
-        encoding, links, angles, count, len(solved_times), 100.0 * len(solved_times) / count, par10
+        encoding,
+        links,
+        angles,
+        count,
+        len(solved_times),
+        100.0 * len(solved_times) / count,
+        par10,
+        median,
     )
 
 
@@ -214,7 +228,7 @@ def summarise(
 
 @dataclass(frozen=True)
 class _Table:
-    metric: str  # "coverage" or "par10"
+    metric: str  # "coverage", "par10" or "median"
     title: str
     angles: int
     rows: list[tuple[int, int, list[Cell | None]]]  # links, instances, a cell per encoding
@@ -233,13 +247,14 @@ def _titles(summary: Summary) -> dict[str, str]:
     return {
         "coverage": "Coverage (% of instances solved)",
         "par10": f"PAR10 (s; an unsolved instance counts {penalty})",
+        "median": "Median time of the solved runs (s)",
     }
 
 
 def _tables(summary: Summary) -> list[_Table]:
     titles = _titles(summary)
     tables = []
-    for metric in ("coverage", "par10"):
+    for metric in ("coverage", "par10", "median"):
         for angles in summary.angles:
             rows = [
                 (
@@ -256,7 +271,9 @@ def _tables(summary: Summary) -> list[_Table]:
 def _value(cell: Cell | None, metric: str, size: int, mark: str) -> str:
     if cell is None:
         return _MISSING
-    number = cell.coverage if metric == "coverage" else cell.par10
+    number = cell.metric(metric)
+    if number is None:
+        return _MISSING
     return f"{number:.1f}{mark if cell.instances < size else ''}"
 
 
@@ -292,10 +309,8 @@ def _csv(summary: Summary) -> str:
     writer.writerow(["table", "angles", "links", "instances", *summary.encodings])
     for table in _tables(summary):
         for links, size, cells in table.rows:
-            values = [
-                "" if c is None else round(c.coverage if table.metric == "coverage" else c.par10, 3)
-                for c in cells
-            ]
+            numbers = [None if c is None else c.metric(table.metric) for c in cells]
+            values = ["" if n is None else round(n, 3) for n in numbers]
             writer.writerow([table.metric, table.angles, links, size, *values])
     return buffer.getvalue()
 
@@ -384,8 +399,10 @@ def cactus_figure(
     figure = Figure(figsize=(6.4, 4.8), layout="constrained")
     FigureCanvasAgg(figure)
     axes = figure.add_subplot()
-    for name, times in series.items():
-        axes.plot(range(1, len(times) + 1), list(times), marker=".", label=name)
+    for index, (name, times) in enumerate(series.items()):
+        # ten colours, then the same colours dashed, dotted...: no two lines look alike
+        style = ("-", "--", ":", "-.")[(index // 10) % 4]
+        axes.plot(range(1, len(times) + 1), list(times), marker=".", linestyle=style, label=name)
     axes.set_xlim(left=0)
     axes.xaxis.set_major_locator(MaxNLocator(integer=True))
     axes.set_xlabel("instances solved")
@@ -395,7 +412,7 @@ def cactus_figure(
     limit = "timeout " + _seconds(timeouts) if timeouts else "no runs"
     axes.set_title(f"Cactus plot: instances solved against time ({limit})")
     axes.grid(True, alpha=0.3)
-    axes.legend()
+    axes.legend(fontsize="small")
     return figure
 
 

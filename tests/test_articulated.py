@@ -387,8 +387,8 @@ def test_generate_command_rejects_bad_arguments(
     with pytest.raises(SystemExit) as caught:
         main(["generate", *bad, "--out", str(tmp_path)])
     assert caught.value.code == 2
-    errors = [line for line in capsys.readouterr().err.splitlines() if "error:" in line]
-    assert len(errors) == 1
+    errors = capsys.readouterr().err.splitlines()
+    assert len(errors) == 1 and "error:" in errors[0]
 
 
 def test_generate_command_reports_an_unusable_output(

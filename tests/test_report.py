@@ -138,13 +138,24 @@ def test_par10_and_coverage_on_a_hand_made_store(
         assert (c["instances"], c["solved"]) == (instances, solved)
         assert c["coverage"] == pytest.approx(coverage)
         assert c["par10"] == pytest.approx(par10)
+    # the median of the solved runs only; none solved gives null
+    medians = {key: got[key]["median_s"] for key in expected}
+    assert medians == {
+        ("std", 2, 4): pytest.approx(3.0),
+        ("maes", 2, 4): pytest.approx(1.5),
+        ("std", 3, 4): None,
+        ("maes", 3, 4): pytest.approx(9.0),
+        ("std", 2, 6): pytest.approx(0.5),
+        ("maes", 2, 6): None,
+    }
 
 
 def test_json_is_one_flat_list_of_rows(db: Path, capsys: pytest.CaptureFixture[str]) -> None:
     _, out, _ = report(db, capsys, "--format", "json")
     rows = json.loads(out)
     assert all(
-        set(r) == {"encoding", "links", "angles", "instances", "solved", "coverage", "par10"}
+        set(r)
+        == {"encoding", "links", "angles", "instances", "solved", "coverage", "par10", "median_s"}
         for r in rows
     )
     assert [(r["angles"], r["links"], r["encoding"]) for r in rows] == [
@@ -176,7 +187,8 @@ def test_csv_tables(db: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert rows[0] == ["table", "angles", "links", "instances", "std", "maes"]
     assert ["coverage", "4", "3", "2", "0.0", "50.0"] in rows
     assert ["par10", "4", "3", "2", "100.0", "54.5"] in rows
-    assert len(rows) == 1 + 2 * 3
+    assert ["median", "4", "3", "2", "", "9.0"] in rows
+    assert len(rows) == 1 + 3 * 3
 
 
 def test_latex_tables(db: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -186,7 +198,7 @@ def test_latex_tables(db: Path, tmp_path: Path, capsys: pytest.CaptureFixture[st
     code, out, _ = report(db, capsys, "--format", "latex", "--output", str(output))
     text = output.read_text()
     assert code == 0 and out == ""
-    assert text.count("\\begin{tabular}") == 4 and text.count("\\toprule") == 4
+    assert text.count("\\begin{tabular}") == 6 and text.count("\\toprule") == 6
     assert "Links & Instances & std & maes & with\\_macros \\\\" in text
     assert "\\caption{Coverage (\\% of instances solved), 6 angles}" in text
     # with_macros ran one instance of three in 2_4, none in 3_4
