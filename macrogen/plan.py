@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -312,6 +312,7 @@ class _Incremental:
         self.messages = _Messages()
         self.ctl = _control(options, self.messages)
         self.grounded = 0
+        self.checked: set[int] = set()  # a program part grounded twice would redefine atoms
         if program.tm.multishot:
             for f in program.files:
                 self.ctl.load(f)
@@ -329,7 +330,9 @@ class _Incremental:
         while self.grounded < h:
             self.grounded += 1
             parts.append(("step", [clingo.Number(self.grounded)]))
-        parts.append(("check", [clingo.Number(h)]))
+        if h not in self.checked:
+            self.checked.add(h)
+            parts.append(("check", [clingo.Number(h)]))
         _ground(self.ctl, parts, self.clock, self.messages)
         _check_defined(self.messages, self.program)  # the steps read statics too
         if self.clock.expired():
@@ -337,7 +340,11 @@ class _Incremental:
         query = clingo.Function(QUERY, [clingo.Number(h)])
         self.ctl.assign_external(query, True)
         outcome = _solve(self.ctl, self.clock, budget)
-        self.ctl.release_external(query)
+        if outcome[0] == "timeout":
+            # the satisficing mode may come back to this horizon: keep its goal switchable
+            self.ctl.assign_external(query, False)
+        else:
+            self.ctl.release_external(query)  # for good: a released external stays false
         return outcome
 
 
@@ -476,7 +483,8 @@ def plan(
     if status != "sat":
         return Plan(status, False, None, (), stats, lower, None)
     assert h is not None
-    steps = _read_plan(prog, atoms)
+    # steps grounded past the horizon (for a longer open horizon) are not part of this plan
+    steps = [s for s in _read_plan(prog, atoms) if s.step < h]
     if satisficing:
         steps = _compress(steps)
         length = len({s.step for s in steps})
@@ -504,28 +512,46 @@ def _optimal(engine: Any, start: int, bound: int, clock: _Clock, trace: list) ->
 
 
 def _satisficing(engine: Any, start: int, bound: int, clock: _Clock, trace: list) -> tuple:
-    """Horizons grow geometrically; each gets a time slice that grows with it, so that a hard
-    horizon near the optimum does not hold the search back (Rintanen's observation that
-    longer horizons are often far easier). A refuted horizon moves on at once."""
+    """Rintanen's algorithm B, in rounds: up to ``_OPEN`` horizons of a geometric schedule are
+    open at once; in each round the i-th open horizon gets a slice ``gamma**i`` of the first's,
+    and the slices grow from round to round. So the horizon just above the refuted ones keeps
+    most of the time (as the optimal procedure would), while longer horizons, often easier,
+    get a chance early. A timed-out horizon is resumed in the next round (in incremental mode
+    its learnt nogoods are kept); a refuted one is dropped and the next of the schedule opens.
+    """
+    schedule = _geometric(start, bound)
+    open_: list[int] = []
+    first_slice = _FIRST_SLICE
+    while True:
+        while len(open_) < _OPEN and (h := next(schedule, None)) is not None:
+            open_.append(h)
+        if not open_:
+            return ("no_plan", None, [])  # every horizon of the schedule refuted
+        for i, h in enumerate(list(open_)):
+            if clock.expired():
+                return ("timeout", None, [])
+            t0 = time.monotonic()
+            outcome, atoms = engine.solve(h, first_slice * _GAMMA**i)
+            trace.append([h, outcome, round(time.monotonic() - t0, 4)])
+            if outcome == "sat":
+                return ("sat", h, atoms)
+            if outcome == "unsat":
+                open_.remove(h)
+        first_slice *= 1.5
+
+
+_FIRST_SLICE = 0.5  # seconds, for the first open horizon in the first round
+_OPEN = 4  # horizons open at once in the satisficing mode
+_GAMMA = 0.5  # the share of each open horizon relative to the one before it
+
+
+def _geometric(start: int, bound: int) -> Iterator[int]:
+    """start, then each horizon a quarter longer (at least one more), ending with the bound."""
     h = start
-    budget = 1.0
-    refuted_all = True
-    while h <= bound:
-        if clock.expired():
-            return ("timeout", None, [])
-        t0 = time.monotonic()
-        outcome, atoms = engine.solve(h, budget)
-        trace.append([h, outcome, round(time.monotonic() - t0, 4)])
-        if outcome == "sat":
-            return ("sat", h, atoms)
-        if outcome == "timeout":
-            refuted_all = False
-            budget *= 1.5
-        nxt = max(h + 1, math.ceil(h * 1.25))
-        if h < bound < nxt:
-            nxt = bound
-        h = nxt
-    return ("no_plan" if refuted_all else "timeout", None, [])
+    while h < bound:
+        yield h
+        h = min(bound, max(h + 1, math.ceil(h * 1.25)))
+    yield bound
 
 
 def _lower_bound(program: Program) -> int | None:

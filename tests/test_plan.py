@@ -4,6 +4,7 @@ optimum, the extended model's dynamic-programming optimum and the reference simu
 
 from __future__ import annotations
 
+import importlib
 import json
 import subprocess
 import sys
@@ -149,6 +150,34 @@ def test_satisficing_returns_a_valid_plan_and_its_gap(tmp_path: Path) -> None:
     assert result.lower_bound == A.extended_lower_bound(inst)
     steps = [s.step for s in result.steps]
     assert steps == list(range(len(steps)))  # idle steps dropped
+
+
+def test_satisficing_resumes_timed_out_horizons_with_their_goal(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # slices far too short to finish: every horizon times out, is resumed in later rounds, and
+    # the plan finally found must still reach the goal (a released external would not)
+    planner = importlib.import_module("macrogen.plan")  # the package's `plan` is the function
+    monkeypatch.setattr(planner, "_FIRST_SLICE", 0.002)
+    (inst,) = extended_instances(6, 4, 1, 5)
+    result = plan(
+        [SAES, *KNOWLEDGE],
+        write(tmp_path, inst),
+        satisficing=True,
+        start_horizon="auto",
+        timeout=120,
+    )
+    assert result.solved and replay(inst, result).ok
+    assert result.length >= A.extended_optimum(inst)
+    visited = [h for h, _, _ in result.stats["trace"]]
+    assert len(visited) > len(set(visited))  # some horizon was solved again
+
+
+def test_satisficing_schedule_is_geometric_and_ends_at_the_bound() -> None:
+    _geometric = importlib.import_module("macrogen.plan")._geometric
+    assert list(_geometric(8, 20)) == [8, 10, 13, 17, 20]
+    assert list(_geometric(0, 3)) == [0, 1, 2, 3]
+    assert list(_geometric(5, 5)) == [5]
 
 
 def test_no_plan_up_to_the_bound(tmp_path: Path) -> None:
