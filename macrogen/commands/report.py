@@ -27,10 +27,11 @@ __all__ = ["register", "run"]
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = subparsers.add_parser(
         "report",
-        help="coverage and PAR10 tables, and a cactus plot, from a results store",
+        help="coverage, PAR10 and median tables, and a cactus plot, from a results store",
         description="The study's two tables (PAR10 with a 10 x timeout penalty, and coverage): "
         "one row per number of links, one column per encoding, one table per number of "
-        "angles; and a cactus plot. Every figure is computed from the stored rows.",
+        "angles; a third table of the median time of the solved runs; and a cactus plot. "
+        "Every figure is computed from the stored rows.",
     )
     parser.add_argument(
         "--db", default="results.sqlite", metavar="FILE", help="default %(default)s"
