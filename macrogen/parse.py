@@ -681,8 +681,9 @@ class _Reader:
                 if off == 1 and self.tm.levels.get(hk) != ACTION:
                     raise ClassificationError(
                         f"{head.pred}/{hk[1]} is derived at T+1 from {k[0]} but has no frame "
-                        "rule: a fluent needs 'f(X,T+1) :- f(X,T), not ...' (or declare "
-                        f"it with %@fluent {head.pred}/{hk[1]} and give it one)",
+                        "rule: a fluent needs 'f(X,T+1) :- f(X,T), not ...', or declare "
+                        f"it with %@fluent {head.pred}/{hk[1]} (true only the step after an "
+                        "effect)",
                         r.loc,
                     )
                 if off != 0:

@@ -557,11 +557,13 @@ def _geometric(start: int, bound: int) -> Iterator[int]:
 def _lower_bound(program: Program) -> int | None:
     from macrogen.domains import lower_bound
 
+    # the bound counts the model's own actions: macros (declared by the emitter's %@macro
+    # comments) are left out here and divide it; any other action voids it
+    simple = [(name, arity - 1) for name, arity in program.actions if name not in program.macros]
     for f in program.instance_files:
-        lb = lower_bound(f)
+        lb = lower_bound(f, program.max_macro_length, actions=simple)
         if lb is not None:
-            # a macro step does at most max_macro_length simple steps
-            return math.ceil(lb / program.max_macro_length) if program.macros else lb
+            return lb
     return None
 
 

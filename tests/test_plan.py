@@ -112,6 +112,21 @@ def test_auto_start_is_the_lower_bound_and_stays_optimal(tmp_path: Path) -> None
         assert result.length == A.extended_optimum(inst) and result.optimal
 
 
+def test_no_lower_bound_for_actions_the_domain_does_not_know(tmp_path: Path) -> None:
+    # a macro encoding without the emitter's %@macro comments (as if written by hand): its
+    # macros are unknown actions, a step may do several simple actions, so no bound applies
+    hand_written = tmp_path / "maes_by_hand.lp"
+    text = (GEN / "maes.lp").read_text()
+    hand_written.write_text("".join(x for x in text.splitlines(True) if "%@macro" not in x))
+    (inst,) = extended_instances(4, 4, 1, 3)
+    path = write(tmp_path, inst)
+    declared = plan(str(GEN / "maes.lp"), path, start_horizon="auto", timeout=60)
+    by_hand = plan(str(hand_written), path, start_horizon="auto", timeout=60)
+    assert declared.lower_bound == -(-A.extended_lower_bound(inst) // 3)
+    assert by_hand.lower_bound is None and by_hand.stats["start_horizon"] == 0
+    assert by_hand.length == declared.length and by_hand.optimal
+
+
 def test_a_user_start_horizon_is_not_called_optimal(tmp_path: Path) -> None:
     (inst,) = extended_instances(3, 4, 1, 8)
     opt = A.extended_optimum(inst)

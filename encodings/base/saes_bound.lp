@@ -12,6 +12,9 @@
 % cost at least `setup` steps besides their rotations: with the published macros (maes.lp), a
 % session of k rotations takes at least k+1 macro steps (linkToCentralTake, the rotations, the
 % last one with its release), so setup = 1 there (macrogen plan ... --const setup=1).
+% Loaded with a macro encoding and left at setup = 3 it is NOT admissible (it cuts plans that
+% use macros, and a plan it allows is then called optimal when it is not); for other macros,
+% work out what a session costs in their steps, or use it only with the simple actions.
 #const setup = 3.
 
 rel(J,D,T) :- connected(J,L1), connected(J,L2), L1 < L2, hasAngle(L1,A,T), hasAngle(L2,B,T),

@@ -40,6 +40,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.set_defaults(run=run)
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" + ("" if n == 1 else "s")
+
+
 def _say(text: str = "") -> None:
     sys.stdout.write(text + "\n")
     sys.stdout.flush()
@@ -58,21 +62,28 @@ def run(args: argparse.Namespace) -> int:
     compiled = compile_macros(base, str(root / MACROS))
     for a in compiled.domain.actions:
         _say(
-            f"   {a}: {len(a.pre) + len(a.pre_neg)} preconditions, "
-            f"{len(a.add) + len(a.conditional)} adds, {len(a.delete)} deletes"
+            f"   {a}: {_count(len(a.pre) + len(a.pre_neg), 'precondition')}, "
+            f"{_count(len(a.add) + len(a.conditional), 'add')}, "
+            f"{_count(len(a.delete), 'delete')} (the symmetry fluents included)"
         )
 
     _say(f"\n2. Compose {MACROS} with the published formulas")
     for c in compiled.compositions:
         m = c.macro
         _say(f"   {m.spec_text()}")
-        _say(f"     pre {', '.join(map(str, m.schema.pre))}")
-        _say(f"     add {', '.join(map(str, m.schema.add))}")
-        _say(f"     del {', '.join(map(str, m.schema.delete))}")
+        schema = m.schema
+        pre = [*map(str, schema.pre), *(f"not {x}" for x in schema.pre_neg)]
+        # '; ' between literals: an effect's condition is itself a list joined by ','
+        _say(f"     pre {'; '.join(pre)}")
+        _say(f"     add {'; '.join(map(str, (*schema.add, *schema.conditional)))}")
+        _say(f"     del {'; '.join(map(str, schema.delete))}")
 
     maes = out / "maes.lp"
     write_atomic(maes, compiled.text(name=str(maes)))
-    _say(f"\n3. Write the macro encoding: {maes}")
+    _say(
+        f"\n3. Write the macro encoding (MAES: the macros beside the simple actions, over SAES "
+        f"with its symmetry breaking, as encodings/generated/maes_symmetry.lp): {maes}"
+    )
 
     ((rel, inst),) = articulated.generate("extended", [args.links], [args.angles], 1, args.seed)
     instance = out / "instance.lp"
@@ -83,7 +94,10 @@ def run(args: argparse.Namespace) -> int:
         f"(its optimum, by the domain's own dynamic program: {optimum} simple steps)"
     )
 
-    _say("\n5. Plan with SAES and with MAES (incremental, from the admissible lower bound)")
+    _say(
+        "\n5. Plan with SAES and with MAES (incremental, from the admissible lower bound; "
+        "'optimal' is the fewest steps of the encoding: for MAES, macro steps)"
+    )
     runs = [
         ("SAES", [*base, str(root / BOUND)], {}),
         ("MAES", [str(maes), str(root / BOUND)], {"setup": "1"}),

@@ -38,6 +38,8 @@ def run(args: argparse.Namespace) -> int:
     if args.check:
         for rel in stale:
             print(f"{rel}: stale (run `make generated`)", file=sys.stderr)
+        if not stale:
+            print(f"{len(files)} generated files, all up to date")
         return 1 if stale else 0
     print(f"{len(files)} generated files, {len(stale)} rewritten")
     return 0

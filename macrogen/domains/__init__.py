@@ -12,9 +12,12 @@ The one domain so far is the articulated object of ``encodings/base/``
 from __future__ import annotations
 
 import os
+from collections.abc import Collection
 from pathlib import Path
 
 from macrogen.domains.articulated import (
+    EXTENDED_ACTIONS,
+    SIMPLE_ACTIONS,
     ExtendedInstance,
     Instance,
     SimpleInstance,
@@ -26,7 +29,11 @@ from macrogen.errors import InputError
 __all__ = ["lower_bound"]
 
 
-def lower_bound(source: str | os.PathLike[str] | Instance, macro_length: int = 1) -> int | None:
+def lower_bound(
+    source: str | os.PathLike[str] | Instance,
+    macro_length: int = 1,
+    actions: Collection[tuple[str, int]] | None = None,
+) -> int | None:
     """An admissible lower bound of the optimal horizon, or None when it does not apply.
 
     Parameters
@@ -39,6 +46,11 @@ def lower_bound(source: str | os.PathLike[str] | Instance, macro_length: int = 1
         encodings; the length of the longest macro for a macro encoding). A plan of ``h``
         steps performs at most ``h * macro_length`` actions, so the bound on actions is
         divided by it, rounding up.
+    actions:
+        The encoding's simple actions as (name, number of arguments without the step), macros
+        left out. When given, the bound holds only if they are the model's own actions: an
+        encoding with other actions (a macro that is not declared as one, say) gets None,
+        since a step of it may do more than one of the model's actions.
 
     Returns
     -------
@@ -60,5 +72,9 @@ def lower_bound(source: str | os.PathLike[str] | Instance, macro_length: int = 1
         try:
             inst = parse_instance(text, os.fspath(source))
         except InputError:
+            return None
+    if actions is not None:
+        known = SIMPLE_ACTIONS if isinstance(inst, SimpleInstance) else EXTENDED_ACTIONS
+        if any(known.get(name) != arity for name, arity in actions):
             return None
     return -(-instance_lower_bound(inst) // macro_length)
