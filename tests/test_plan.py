@@ -290,6 +290,16 @@ def test_bad_input_is_one_line(
     assert message in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
 
 
+def test_an_unknown_option_names_the_command(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as caught:
+        main(["plan", SAES, "x.lp", "--bogus"])
+    err = capsys.readouterr().err.splitlines()
+    assert caught.value.code == 2
+    assert err == [
+        "macrogen plan: error: unrecognized arguments: --bogus (see macrogen plan --help)"
+    ]
+
+
 def test_syntax_error_gives_clingo_location(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
