@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The benchmarks of docs/benchmarks.md, as commands. Usage: benchmarks/run.sh SECTION...
-# Sections: planner (issue 2), macros (issue 4), study (issue 6), all. Results go to
+# Sections: planner (issue 2), macros (issue 4), study (issue 6), all. About 3 hours for all. Results go to
 # benchmarks/results/SECTION.sqlite (an interrupted run resumes); reports to
 # benchmarks/results/SECTION-*.md and cactus plots next to them.
 set -euo pipefail
@@ -43,7 +43,7 @@ planner() {
   bench $db restart "" "standard-restart=$B/standard.lp" $INST/planner-std
   bench $db incremental "" "standard-incremental=$B/standard.lp" $INST/planner-std
   bench $db incremental "--start-horizon auto" "standard-best=$B/standard.lp+$B/standard_bound.lp" $INST/planner-std
-  "$M" report --db $db --format markdown --output $OUT/planner-report.md --plot $OUT/planner-cactus.png
+  "$M" report --db $db --format markdown --output $OUT/planner-report.md --plot $OUT/planner-cactus.png --log-y
 }
 
 macros() {
@@ -57,7 +57,9 @@ macros() {
   bench $db incremental "--start-horizon auto" "saes-best=$B/saes.lp+$B/saes_symmetry.lp+$B/saes_bound.lp" $INST/macros-ext
   bench $db incremental "--start-horizon auto --const setup=1" "maes-best=$G/maes_symmetry.lp+$B/saes_bound.lp" $INST/macros-ext
   bench $db incremental "--start-horizon auto --const setup=1" "maes-only-best=$G/maes_only.lp+$B/saes_bound.lp" $INST/macros-ext
-  "$M" report --db $db --format markdown --output $OUT/macros-report.md --plot $OUT/macros-cactus.png
+  # the bound alone with the macros (no symmetry breaking): optimal in macro steps of maes.lp
+  bench $db incremental "--start-horizon auto --const setup=1" "maes-bound=$G/maes.lp+$B/saes_bound.lp" $INST/macros-ext
+  "$M" report --db $db --format markdown --output $OUT/macros-report.md --plot $OUT/macros-cactus.png --log-y
 }
 
 study() {
@@ -71,7 +73,7 @@ study() {
   bench $db incremental "--start-horizon auto" "Standard-best=$B/standard.lp+$B/standard_bound.lp" $INST/study-std
   bench $db incremental "--start-horizon auto" "SAES-best=$B/saes.lp+$B/saes_symmetry.lp+$B/saes_bound.lp" $INST/study-ext
   bench $db incremental "--start-horizon auto --const setup=1" "MAES-best=$G/maes_symmetry.lp+$B/saes_bound.lp" $INST/study-ext
-  "$M" report --db $db --format markdown --output $OUT/study-report.md --plot $OUT/study-cactus.png
+  "$M" report --db $db --format markdown --output $OUT/study-report.md --plot $OUT/study-cactus.png --log-y
 }
 
 for section in "${@:-all}"; do
