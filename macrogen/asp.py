@@ -132,6 +132,7 @@ class Parsed:
     statements: list[SourceStatement] = field(default_factory=list)
     directives: list[Directive] = field(default_factory=list)
     texts: dict[str, str] = field(default_factory=dict)
+    raw: dict[str, list[A.AST]] = field(default_factory=dict)  # clingo's statements, per file
 
 
 def parse_sources(sources: Sequence[tuple[str, str]]) -> Parsed:
@@ -198,9 +199,12 @@ def _parse_one(name: str, text: str, parsed: Parsed) -> None:
     lines = [ln + b"\n" for ln in lines[:-1]] + lines[-1:]
     program: list[tuple[str, tuple[str, ...]]] = [("base", ())]
 
+    raw: list[A.AST] = []
+
     def on_statement(stm: A.AST) -> None:
         if stm.ast_type == A.ASTType.Comment:
             return
+        raw.append(stm)
         parsed.statements.append(_statement(stm, lines, program))
 
     try:
@@ -212,6 +216,7 @@ def _parse_one(name: str, text: str, parsed: Parsed) -> None:
         )
     except RuntimeError:
         raise _syntax_error(name, messages) from None
+    parsed.raw[name] = raw
     for m in _DIRECTIVE.finditer(text):
         line = text.count("\n", 0, m.start()) + 1
         column = m.start("kind") - text.rfind("\n", 0, m.start()) - 1
@@ -226,7 +231,52 @@ def _parse_one(name: str, text: str, parsed: Parsed) -> None:
                 stm.rule = Rule(stm.rule.head, stm.rule.body, stm.location)
 
 
-_CLINGO_MSG = re.compile(r"^<string>:(\d+):(\d+)(?:-\d+(?::\d+)?)?:\s*(?:error:\s*)?(.*)$", re.S)
+def check_safety(parsed: Parsed) -> None:
+    """Let clingo refuse unsafe variables now, with their place, rather than at planning time
+    (or, for a macro encoding, in the encoding written from them)."""
+    for name, statements in parsed.raw.items():
+        _check_safety(name, statements)
+
+
+def _check_safety(name: str, statements: list[A.AST]) -> None:
+    """One file's rules, each with a body atom that nothing defines, are grounded: clingo
+    checks safety before it instantiates anything, and derives nothing here.
+    """
+    messages: list[str] = []
+    ctl = clingo.Control(["--warn=none"], logger=lambda _c, m: messages.append(m), message_limit=1)
+    parts: list[tuple[str, list[clingo.Symbol]]] = [("base", [])]
+    with A.ProgramBuilder(ctl) as builder:
+        for stm in statements:
+            if stm.ast_type == A.ASTType.Rule:
+                loc = stm.location
+                never = A.Literal(
+                    loc, A.Sign.NoSign, A.SymbolicAtom(A.Function(loc, _NEVER, [], False))
+                )
+                stm = stm.update(body=[*stm.body, never])
+            elif stm.ast_type == A.ASTType.Program and stm.name != "base":
+                parts.append((stm.name, [clingo.Number(1)] * len(stm.parameters)))
+            builder.add(stm)
+    try:
+        ctl.ground(parts)
+    except RuntimeError:
+        error = _syntax_error(name, messages)
+        unsafe = re.findall(r"note: '([^']+)' is unsafe", messages[0] if messages else "")
+        if unsafe:
+            names = ", ".join(dict.fromkeys(unsafe))
+            error = EncodingSyntaxError(
+                f"unsafe variables in the rule: {names} (a variable must occur in a positive "
+                "body atom or be assigned)",
+                error.location,
+            )
+        raise error from None
+
+
+_NEVER = "macrogen__never"  # an atom no rule defines: it keeps the safety check's grounding empty
+
+
+_CLINGO_MSG = re.compile(
+    r"^<(?:string|block)>:(\d+):(\d+)(?:-\d+(?::\d+)?)?:\s*(?:error:\s*)?(.*)$", re.S
+)
 
 
 def _syntax_error(name: str, messages: list[str]) -> EncodingSyntaxError:

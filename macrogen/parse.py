@@ -27,7 +27,7 @@ import re
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 
-from macrogen.asp import Parsed, SourceStatement, parse_program, parse_sources
+from macrogen.asp import Parsed, SourceStatement, check_safety, parse_program, parse_sources
 from macrogen.errors import ClassificationError, SourceLocation
 from macrogen.incremental import QUERY
 from macrogen.model import (
@@ -81,7 +81,10 @@ MULTISHOT_HORIZON = "horizon"  # how a multi-shot program's check(t) parameter i
 def load_domain(paths: str | Sequence[str]) -> Domain:
     """Read encoding files into a :class:`Domain`."""
     files = [paths] if isinstance(paths, str) else list(paths)
-    return read_domain(parse_program(files), files)
+    parsed = parse_program(files)
+    domain = read_domain(parsed, files)
+    check_safety(parsed)  # after the reader, whose messages say more about what it cannot read
+    return domain
 
 
 def read_domain_text(text: str, name: str = "<encoding>") -> Domain:

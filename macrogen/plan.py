@@ -23,7 +23,7 @@ from typing import Any
 
 import clingo
 
-from macrogen.asp import Parsed, parse_program
+from macrogen.asp import Parsed, check_safety, parse_program
 from macrogen.errors import EncodingSyntaxError, InputError, SourceLocation
 from macrogen.fileio import read_text
 from macrogen.incremental import QUERY, to_multishot
@@ -132,6 +132,7 @@ def load_program(
     parsed = parse_program(enc + inst)
     if not any(s.kind != "program" for s in parsed.statements if s.location.file in enc):
         raise InputError("the encoding holds no rules", SourceLocation(enc[0]))
+    check_safety(parsed)
     from macrogen.spec import macro_directives  # the macro language is only needed here
 
     macros = macro_directives(parsed)

@@ -609,12 +609,25 @@ def test_choice_with_condition_and_bound() -> None:
 
 def test_choice_head_constants_become_parameters() -> None:
     got = read(
-        "{ a(X,c,_,T) } :- p(X), time(T), T < timemax.\n"
-        "f(X,T+1) :- a(X,c,_,T).\n"
+        "{ a(X,c,T) } :- p(X), time(T), T < timemax.\n"
+        "f(X,T+1) :- a(X,c,T).\n"
         "f(X,T+1) :- f(X,T), time(T), T < timemax.\n"
     )
-    assert got["a"]["params"] == ["X", "P2", "P3"]
+    assert got["a"]["params"] == ["X", "P2"]
     assert got["a"]["static"] == ["P2 = c", "p(X)"]
+
+
+def test_an_unsafe_variable_is_refused_where_it_is(tmp_path: Path) -> None:
+    # clingo would only say so when planning; the parser says it at once, with the place
+    bad = tmp_path / "unsafe.lp"
+    bad.write_text(
+        "{ a(X,T) } :- p(X), time(T), T < timemax.\n"
+        "f(X,T+1) :- a(X,T), Y < 3.\n"
+        "f(X,T+1) :- f(X,T), time(T), T < timemax.\n"
+    )
+    with pytest.raises(EncodingSyntaxError) as err:
+        load_domain(str(bad))
+    assert str(err.value).startswith(f"{bad}:2:1: unsafe variables in the rule: Y")
 
 
 def test_time_variable_of_any_name_and_a_variable_named_t() -> None:
