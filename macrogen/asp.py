@@ -231,11 +231,12 @@ def _parse_one(name: str, text: str, parsed: Parsed) -> None:
                 stm.rule = Rule(stm.rule.head, stm.rule.body, stm.location)
 
 
-def check_safety(parsed: Parsed) -> None:
+def check_safety(parsed: Parsed, files: Iterable[str] | None = None) -> None:
     """Let clingo refuse unsafe variables now, with their place, rather than at planning time
-    (or, for a macro encoding, in the encoding written from them)."""
-    for name, statements in parsed.raw.items():
-        _check_safety(name, statements)
+    (or, for a macro encoding, in the encoding written from them). ``files``: only these
+    (the encoding's, not the instances' facts); all by default."""
+    for name in parsed.raw if files is None else files:
+        _check_safety(name, parsed.raw[name])
 
 
 def _check_safety(name: str, statements: list[A.AST]) -> None:
@@ -245,13 +246,13 @@ def _check_safety(name: str, statements: list[A.AST]) -> None:
     messages: list[str] = []
     ctl = clingo.Control(["--warn=none"], logger=lambda _c, m: messages.append(m), message_limit=1)
     parts: list[tuple[str, list[clingo.Symbol]]] = [("base", [])]
+    if not statements:
+        return
+    loc = statements[0].location  # clingo never reports the added atom: any place will do
+    never = A.Literal(loc, A.Sign.NoSign, A.SymbolicAtom(A.Function(loc, _NEVER, [], False)))
     with A.ProgramBuilder(ctl) as builder:
         for stm in statements:
             if stm.ast_type == A.ASTType.Rule:
-                loc = stm.location
-                never = A.Literal(
-                    loc, A.Sign.NoSign, A.SymbolicAtom(A.Function(loc, _NEVER, [], False))
-                )
                 stm = stm.update(body=[*stm.body, never])
             elif stm.ast_type == A.ASTType.Program and stm.name != "base":
                 parts.append((stm.name, [clingo.Number(1)] * len(stm.parameters)))

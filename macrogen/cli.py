@@ -56,13 +56,9 @@ def build_parser() -> argparse.ArgumentParser:
     for name in _command_modules():
         module = importlib.import_module(f"macrogen.commands.{name}")
         module.register(sub)
-    return parser
-
-
-def _subcommand(parser: argparse.ArgumentParser, name: str) -> argparse.ArgumentParser:
-    for action in parser._subparsers._group_actions if parser._subparsers else ():
-        if isinstance(action, argparse._SubParsersAction):
-            return action.choices[name]
+    for command in sub.choices.values():
+        # so that an error found after parsing can name the command it belongs to
+        command.set_defaults(command_parser=command)
     return parser
 
 
@@ -71,8 +67,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args, extra = parser.parse_known_args(argv)
     if extra:
         # argparse would blame the top-level command; name the one that was given
-        command = _subcommand(parser, args.command)
-        command.error(f"unrecognized arguments: {' '.join(extra)}")
+        args.command_parser.error(f"unrecognized arguments: {' '.join(extra)}")
     try:
         return int(args.run(args))
     except MacrogenError as err:

@@ -132,7 +132,7 @@ def load_program(
     parsed = parse_program(enc + inst)
     if not any(s.kind != "program" for s in parsed.statements if s.location.file in enc):
         raise InputError("the encoding holds no rules", SourceLocation(enc[0]))
-    check_safety(parsed)
+    check_safety(parsed, enc)
     from macrogen.spec import macro_directives  # the macro language is only needed here
 
     macros = macro_directives(parsed)
