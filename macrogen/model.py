@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Union
 
 from macrogen.errors import SourceLocation
@@ -43,6 +44,7 @@ __all__ = [
     "LocalConstraint",
     "MacroSchema",
     "Num",
+    "Role",
     "Rule",
     "Signature",
     "Statement",
@@ -52,6 +54,7 @@ __all__ = [
     "Term",
     "UnOp",
     "Var",
+    "Via",
     "map_rule",
     "map_terms",
     "plus",
@@ -404,6 +407,15 @@ class Rule:
 # Action schemas
 
 
+class Via(StrEnum):
+    """How an encoding states an effect; the emitter names a macro's effects the same way."""
+
+    EFFECT = "effect"  # an effect rule `f(X,T+1) :- a(X,T)`
+    FRAME = "frame"  # a `not a(..)` exception of the fluent's frame rule
+    AUX = "aux"  # an exception through an auxiliary or an aggregate over one
+    STRONGNEG = "strongneg"  # a rule for `-f(..,T+1)`
+
+
 @dataclass(frozen=True)
 class Effect:
     """An add or delete effect: ``atom`` (no time argument) under ``condition``.
@@ -417,10 +429,7 @@ class Effect:
     atom: Atom
     condition: tuple[BodyLit, ...] = ()
     location: SourceLocation | None = field(default=None, compare=False)
-    # How the encoding states it: "effect" (an effect rule), "frame" (a `not a(..)` exception
-    # of the frame rule), "aux" (an exception through an auxiliary or an aggregate over one),
-    # "strongneg" (a rule for `-f(..,T+1)`). The emitter names macros the same way.
-    via: str = field(default="effect", compare=False)
+    via: Via = field(default=Via.EFFECT, compare=False)
 
     def __str__(self) -> str:
         if not self.condition:
@@ -577,11 +586,37 @@ class Domain:
         return Atom(atom.pred, (*atom.args[:i], time, *atom.args[i:]), atom.neg)
 
 
+class Role(StrEnum):
+    """What a statement of the encoding is, for the parser (and what later stages rewrite)."""
+
+    ACTION = "action"  # the choice rule of an action
+    FRAME = "frame"  # the frame rule of a fluent
+    EFFECT = "effect"  # an add effect (plain or conditional) of one action
+    DELETE = "delete"  # a strong-negation delete of one action
+    REGISTRY = "registry"  # an auxiliary derived from one action (`action(T,a(..))`)
+    HELPER = "helper"  # an auxiliary of an action's local constraint
+    LOCAL = "local"  # an integrity constraint on one action
+    PRECONDITION = "precondition"  # a constraint that is a precondition of one action
+    CONCURRENCY = "concurrency"  # a constraint that counts the actions of a step
+    CONSTRAINT = "constraint"  # another constraint over time-indexed atoms
+    GOAL = "goal"  # a constraint on the state at the horizon only
+    INITIAL = "initial"  # a rule for the state at a fixed time
+    AUX = "aux"  # an auxiliary of the action level shared by several actions
+    DERIVED = "derived"  # a predicate derived from the state within a step
+    STATIC = "static"  # a rule without time
+    PROGRAM = "program"  # a #program directive
+    CONST = "const"
+    SHOW = "show"
+    EXTERNAL = "external"
+    DEFINED = "defined"
+    OTHER = "other"  # anything else clingo reads (#minimize, #heuristic, ...): kept as written
+
+
 @dataclass(frozen=True)
 class Statement:
     """A statement of the encoding: its role for the parser and its text as written."""
 
-    role: str
+    role: Role
     text: str
     location: SourceLocation
     rule: Rule | None = None

@@ -1,0 +1,177 @@
+"""Read a time-indexed clingo action encoding into action schemas (:class:`~macrogen.model.Domain`).
+
+In: encoding files (clingo text). Out: a :class:`~macrogen.model.Domain` (action schemas,
+fluents, statics, auxiliaries, and every statement with its role), or a
+:class:`~macrogen.errors.ClassificationError` ``file:line:col: message`` for what the reader
+cannot classify.
+
+>>> domain = load_domain(["encodings/base/saes.lp"])        # doctest: +SKIP
+>>> [str(a) for a in domain.actions]                          # doctest: +SKIP
+['move_link_to_central(L,J,G)', 'take_links_to_move(L1,L2,J,G1,G2)', ...]
+
+Classification is by structure (see docs/encoding-conventions.md):
+
+- an *action* is the atom of a choice rule head whose last argument is the time step
+  (:mod:`.actions`);
+- a *fluent* is a predicate that persists by a frame rule ``f(X,T+1) :- f(X,T), ...``
+  (:mod:`.frames`);
+- an *effect* rule derives a fluent at ``T+1`` from one action at ``T`` (:mod:`.effects`);
+- a *delete* is an exception of a frame rule (``not a(..)``; ``not aux(..)`` or an aggregate
+  over an auxiliary derived from actions; ``not -f(X,T+1)`` with rules for ``-f``)
+  (:mod:`.deletes`);
+- an *auxiliary* is a time-indexed predicate derived within a step (from actions: registries,
+  delete auxiliaries, helpers of constraints; from the state: derived predicates);
+- a *static* predicate has no time argument (:mod:`.roles` for the rest).
+
+Comment directives ``%@action name/arity``, ``%@fluent name/arity``, ``%@static name/arity``
+settle what structure cannot (:mod:`.directives`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from macrogen.asp import Parsed, check_safety, parse_program, parse_sources
+from macrogen.errors import ClassificationError
+from macrogen.model import ActionSchema, Choice, Domain, Role, Signature, Statement
+from macrogen.parse.actions import action_schema
+from macrogen.parse.directives import read_directives
+from macrogen.parse.effects import with_effects
+from macrogen.parse.frames import find_frames
+from macrogen.parse.multishot import MULTISHOT_HORIZON, from_multishot
+from macrogen.parse.reading import TIME, Reading
+from macrogen.parse.roles import classify_rest
+from macrogen.parse.rules import collect_rules, head_text
+from macrogen.timing import ACTION, Key, analyse
+from macrogen.walk import atoms_of
+
+__all__ = ["load_domain", "read_domain", "read_domain_text"]
+
+
+def load_domain(paths: str | Sequence[str]) -> Domain:
+    """Read encoding files into a :class:`Domain`."""
+    files = [paths] if isinstance(paths, str) else list(paths)
+    parsed = parse_program(files)
+    domain = read_domain(parsed, files)
+    check_safety(parsed)  # after the reader, whose messages say more about what it cannot read
+    return domain
+
+
+def read_domain_text(text: str, name: str = "<encoding>") -> Domain:
+    return read_domain(parse_sources([(name, text)]), [name])
+
+
+def read_domain(parsed: Parsed, files: Sequence[str]) -> Domain:
+    rd = _start(parsed, list(files))
+    _check_time_found(rd)
+    collect_rules(rd)
+    _check_actions_found(rd)
+    frames = find_frames(rd)
+    rd.fluents = {f.fluent for f in frames} | rd.declared["fluent"]
+    _check_time_argument_last(rd)
+    actions = [with_effects(rd, action_schema(rd, k), k, frames) for k in rd.tm.actions]
+    classify_rest(rd)
+    return _domain(rd, actions)
+
+
+def _start(parsed: Parsed, files: list[str]) -> Reading:
+    declared, declared_at = read_directives(parsed)
+    horizon = None
+    if any(s.kind == "program" and s.name == "step" for s in parsed.statements):
+        parsed = from_multishot(parsed)
+        horizon = MULTISHOT_HORIZON
+    tm = analyse(
+        parsed,
+        declared["action"],
+        horizon,
+        fluents=declared["fluent"],
+        statics=declared["static"],
+    )
+    for k in declared["action"]:
+        if k in tm.actions and tm.actions[k].file == "<directive>":
+            tm.actions[k] = declared_at[k]
+    return Reading(parsed, files, tm, declared, declared_at)
+
+
+def _check_time_found(rd: Reading) -> None:
+    if rd.tm.horizon is None and rd.tm.time_pred is None:
+        # time(T) alone bounds time when the instance gives the time facts; without a time
+        # predicate nothing does
+        raise ClassificationError(
+            "cannot find the time steps: expected a bound 'T < timemax' (or "
+            "'T < horizon'), a time predicate 'time(T)' next to 'T+1', or time(0..C) facts",
+            rd.first_location(),
+        )
+
+
+def _check_actions_found(rd: Reading) -> None:
+    if rd.tm.actions:
+        return
+    for r in rd.rules:
+        if isinstance(r.rule.head, Choice) and r.timed:
+            raise ClassificationError(
+                f"no actions: cannot find the time step of {head_text(r.rule)}, which "
+                "this choice rule reads from time-indexed atoms (an action takes its "
+                "step as the last argument, '{ a(..,T) } :- ..., time(T)')",
+                r.location,
+            )
+    raise ClassificationError(
+        "no actions: an action is the atom of a choice rule head whose last argument "
+        "is the time step, e.g. '{ move(X,T) } :- ..., time(T), T < timemax.'",
+        rd.first_location(),
+    )
+
+
+def _check_time_argument_last(rd: Reading) -> None:
+    for k in (*rd.tm.actions, *rd.fluents):
+        pos = rd.tm.positions.get(k)
+        if pos is not None and pos != k[1] - 1:
+            kind = "action" if k in rd.tm.actions else "fluent"
+            raise ClassificationError(
+                f"the time step of the {kind} {k[0]}/{k[1]} is argument {pos + 1}: "
+                "actions and fluents take it as their last argument",
+                rd.tm.actions.get(k) or rd.first_location(),
+            )
+
+
+def _statics(rd: Reading) -> set[Key]:
+    out: set[Key] = set()
+    for r in rd.rules:
+        for a, _ in atoms_of(r.rule):
+            if not rd.is_timed(a) and a.pred != rd.tm.time_pred:
+                out.add((a.pred, len(a.args)))
+    return out | rd.declared["static"]
+
+
+def _domain(rd: Reading, actions: list[ActionSchema]) -> Domain:
+    tm = rd.tm
+    aux = sorted(k for k in tm.positions if k not in rd.fluents and k not in tm.actions)
+    derived = sorted(k for k in aux if tm.levels.get(k) != ACTION)
+    statements = []
+    for i, s in enumerate(rd.parsed.statements):
+        if s.location.file not in rd.files:
+            continue
+        r = rd.rule_at(i)
+        statements.append(
+            Statement(
+                rd.roles.get(i, Role.OTHER),
+                s.text,
+                s.location,
+                None if r is None else r.rule,
+                rd.owner.get(i, ()),
+                rd.fluent_of.get(i),
+            )
+        )
+    return Domain(
+        files=tuple(rd.files),
+        actions=tuple(actions),
+        fluents=tuple(Signature(n, a) for n, a in sorted(rd.fluents)),
+        statics=tuple(Signature(n, a) for n, a in sorted(_statics(rd))),
+        auxiliaries=tuple(Signature(n, a) for n, a in aux),
+        horizon=tm.horizon,
+        statements=tuple(statements),
+        time_var=TIME,
+        time_positions=tuple(sorted((n, a, i) for (n, a), i in tm.positions.items())),
+        derived=tuple(Signature(n, a) for n, a in derived),
+        time_pred=tm.time_pred,
+    )

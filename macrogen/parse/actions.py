@@ -1,0 +1,112 @@
+"""An action's choice rule: its parameters, static conditions and preconditions.
+
+``{ a(X,Y,T) : c(X) } 1 :- s(Y), f(X,T), not g(Y,T), time(T).`` gives the schema ``a(X,Y)``
+with static ``c(X), s(Y)``, precondition ``f(X)`` and negative precondition ``g(Y)``; its
+effects and deletes are read by :mod:`macrogen.parse.effects`.
+"""
+
+from __future__ import annotations
+
+from macrogen.errors import ClassificationError
+from macrogen.model import POS, ActionSchema, Atom, BodyLit, Choice, Cmp, CondLit, Lit, Role, Var
+from macrogen.parse.reading import Reading, Rul
+from macrogen.parse.rules import head_text
+from macrogen.timing import Key, key
+from macrogen.walk import dedup, fresh_name, rule_vars
+
+
+def choice_rules(rd: Reading, k: Key) -> list[tuple[Rul, CondLit]]:
+    out = []
+    for r in rd.rules:
+        if isinstance(r.rule.head, Choice):
+            for e in r.rule.head.elements:
+                if key(e.lit.atom) == k:
+                    out.append((r, e))
+    return out
+
+
+def action_schema(rd: Reading, k: Key) -> ActionSchema:
+    """The schema of action ``k`` from its choice rule (effects not yet read)."""
+    choices = choice_rules(rd, k)
+    if not choices:
+        raise ClassificationError(
+            f"%@action {k[0]}/{k[1]}: no choice rule chooses it (an action is chosen by "
+            f"'{{ {k[0]}(..,T) }} :- ...')",
+            rd.declared_at.get(k) or rd.first_location(),
+        )
+    if len(choices) > 1:
+        raise ClassificationError(
+            f"the action {k[0]}/{k[1]} is chosen by more than one choice rule (first at "
+            f"{choices[0][0].location}): write one choice rule per action",
+            choices[1][0].location,
+        )
+    r, element = choices[0]
+    head = element.lit.atom
+    if rd.offset(head) != 0:
+        raise ClassificationError(
+            f"the action {head} is chosen at another step than the state its choice rule "
+            "reads: macrogen reads an action at T from the state at T, with its effects "
+            "at T+1",
+            r.location,
+        )
+    assert isinstance(r.rule.head, Choice)
+    if len(r.rule.head.elements) > 1:
+        raise ClassificationError(
+            f"the choice rule of {k[0]} chooses several atoms ({head_text(r.rule)}): "
+            "write one choice rule per action, and a constraint for how many may occur",
+            r.location,
+        )
+    rd.set_role(r, Role.ACTION, k[0])
+    params, eqs = _params(rd, head, r)
+    body = (*element.condition, *r.rule.body)
+    static: list[BodyLit] = list(eqs)
+    pre: list[Atom] = []
+    pre_neg: list[Atom] = []
+    other: list[BodyLit] = []
+    for b in body:
+        if rd.is_scaffolding(b):
+            continue
+        kind = rd.literal_kind(b)
+        if kind == "static":
+            static.append(b)
+        elif kind == "state" and isinstance(b, Lit):
+            if rd.offset(b.atom) != 0:
+                raise ClassificationError(
+                    f"the precondition {b} of {head.pred} must read the state at T", r.location
+                )
+            (pre if b.sign == POS else pre_neg).append(rd.untime(b.atom))
+        elif kind in ("state", "mixed"):
+            other.append(b)
+        else:
+            raise ClassificationError(
+                f"the choice rule of {head.pred} reads {b}, which depends on actions of "
+                "the same step: write it as a constraint",
+                r.location,
+            )
+    return ActionSchema(
+        name=k[0],
+        params=params,
+        static=tuple(dedup(static)),
+        pre=tuple(dedup(pre)),
+        pre_neg=tuple(dedup(pre_neg)),
+        location=r.location,
+        pre_other=tuple(other),
+        choice_upper=r.rule.head.upper,
+    )
+
+
+def _params(rd: Reading, head: Atom, r: Rul) -> tuple[tuple[str, ...], list[Cmp]]:
+    """Parameter names from the choice head: its variables, fresh names for other terms."""
+    args = rd.untime(head).args
+    names: list[str] = []
+    eqs: list[Cmp] = []
+    taken = rule_vars(r.rule)
+    for i, a in enumerate(args):
+        if isinstance(a, Var) and not a.is_wild and a.name not in names:
+            names.append(a.name)
+        else:
+            fresh = fresh_name(f"P{i + 1}", taken | set(names), plain=True)
+            names.append(fresh)
+            if not (isinstance(a, Var) and a.is_wild):
+                eqs.append(Cmp("=", Var(fresh), a))
+    return tuple(names), eqs

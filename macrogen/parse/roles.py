@@ -1,0 +1,86 @@
+"""The roles of the statements that belong to no single action: goals, initial state,
+concurrency constraints, shared auxiliaries, derived predicates, statics.
+
+What fits none of them is refused with its place: a rule that derives a fluent at ``T+1``
+without an action, a choice over time-indexed atoms whose step cannot be found.
+"""
+
+from __future__ import annotations
+
+from macrogen.errors import ClassificationError, SourceLocation
+from macrogen.model import Agg, Atom, Choice, Role, Rule
+from macrogen.parse.reading import Reading
+from macrogen.parse.rules import head_text
+from macrogen.timing import ACTION, Key, key
+from macrogen.walk import atoms_of, cmp_free
+
+
+def classify_rest(rd: Reading) -> None:
+    helper_preds = _helper_predicates(rd)
+    for r in rd.rules:
+        if r.index in rd.roles:
+            if rd.roles[r.index] == Role.REGISTRY and isinstance(r.rule.head, Atom):
+                if key(r.rule.head) in helper_preds:
+                    rd.roles[r.index] = Role.HELPER
+            continue
+        rd.roles[r.index] = _role(rd, r.rule, r.timed, r.location)
+
+
+def _helper_predicates(rd: Reading) -> set[Key]:
+    out: set[Key] = set()
+    for r in rd.rules:
+        if rd.roles.get(r.index) == Role.LOCAL:
+            for a, _ in atoms_of(r.rule):
+                if rd.tm.levels.get(key(a)) == ACTION and not rd.is_action(a):
+                    out.add(key(a))
+    return out
+
+
+def _role(rd: Reading, rule: Rule, timed: bool, location: SourceLocation) -> Role:
+    if not timed:
+        return Role.STATIC
+    head = rule.head
+    if head is None:
+        if rd.horizon_only(rule):
+            return Role.GOAL
+        if lists_actions(rd, rule):
+            return Role.CONCURRENCY
+        return Role.CONSTRAINT
+    if isinstance(head, Choice):
+        raise ClassificationError(
+            f"cannot find the time step of the action {head_text(rule)}: this choice "
+            "rule reads time-indexed atoms, but an action takes its step as the last "
+            "argument, '{ a(..,T) } :- ..., time(T)'",
+            location,
+        )
+    hk = key(head)
+    if hk not in rd.tm.positions:
+        raise ClassificationError(
+            f"{head} has no time step but is derived from time-indexed atoms", location
+        )
+    off = rd.offset(head)
+    ref = rd.ref(head)
+    if ref is not None and ref.absolute == 0:
+        return Role.INITIAL
+    if off == 1:
+        if rd.tm.levels.get(hk) == ACTION:
+            return Role.AUX
+        raise ClassificationError(
+            f"cannot classify this rule: it derives {head.pred}/{hk[1]} at T+1 without "
+            "an action (neither an effect 'f(..,T+1) :- a(..,T)' nor a frame rule "
+            "'f(X,T+1) :- f(X,T), ...')",
+            location,
+        )
+    if off == 0:
+        return Role.AUX if rd.tm.levels.get(hk) == ACTION else Role.DERIVED
+    raise ClassificationError(
+        f"cannot classify this rule: {head} is neither at T nor at T+1", location
+    )
+
+
+def lists_actions(rd: Reading, rule: Rule) -> bool:
+    """``rule`` has an aggregate over action atoms (a bound on the actions of a step)."""
+    for b in rule.body:
+        if isinstance(b, Agg) and any(rd.is_action(a) for a, _ in cmp_free(b)):
+            return True
+    return False

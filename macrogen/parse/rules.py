@@ -1,0 +1,92 @@
+"""The rules of the program, each with its time variable renamed to ``T`` and its earliest
+time point at ``T`` (so that ``f(X,T) :- f(X,T-1)`` reads as ``f(X,T+1) :- f(X,T)``).
+
+Statements that are not rules get their kind as role; rules the model cannot represent are
+refused when they touch the time-indexed part (their place and what they use), and kept as
+static text otherwise.
+"""
+
+from __future__ import annotations
+
+from macrogen.errors import ClassificationError
+from macrogen.model import Choice, Role, Rule, Var, map_rule, plus, simplify
+from macrogen.parse.reading import TIME, Reading, Rul
+from macrogen.timing import key
+from macrogen.walk import atoms_of, fresh_name, rename_rule, rule_vars, subst_term
+
+_KIND_ROLE = {
+    "program": Role.PROGRAM,
+    "const": Role.CONST,
+    "show": Role.SHOW,
+    "external": Role.EXTERNAL,
+    "defined": Role.DEFINED,
+}
+
+
+def head_text(rule: Rule) -> str:
+    """The head of ``rule`` as written (the atoms of a choice), to name the rule in errors."""
+    head = rule.head
+    if isinstance(head, Choice):
+        return "; ".join(str(e.lit) for e in head.elements)
+    return "the constraint" if head is None else str(head)
+
+
+def collect_rules(rd: Reading) -> None:
+    for i, s in enumerate(rd.parsed.statements):
+        if s.kind != "rule":
+            rd.roles[i] = _KIND_ROLE.get(s.kind, Role.OTHER)
+            continue
+        if s.raw or s.rule is None:
+            timed = [k for k in s.predicates if k in rd.tm.positions]
+            if timed and s.alternatives and all(map(rd.at_fixed_time, s.alternatives)):
+                # pooled facts of the initial state or the goal: `at((a;b),0).`
+                rd.roles[i] = Role.INITIAL if s.alternatives[0].head else Role.GOAL
+                continue
+            if timed:
+                raise ClassificationError(
+                    f"cannot read this rule: it uses {s.unsupported or 'a construct'}, "
+                    f"which is not part of the action-encoding style, on the time-indexed "
+                    f"{timed[0][0]}/{timed[0][1]} (write it with plain atoms, one head "
+                    "atom or one choice per rule)",
+                    s.location,
+                )
+            rd.roles[i] = Role.STATIC
+            continue
+        tvar = rd.tm.rule_var.get(i)
+        timed_rule = any(key(a) in rd.tm.positions for a, _ in atoms_of(s.rule))
+        rule = s.rule
+        if timed_rule and tvar is None and not rd.horizon_only(rule):
+            if rule.head is not None:
+                raise ClassificationError(
+                    f"cannot find the time step of the rule for {head_text(rule)}: it "
+                    "mixes time-indexed atoms without one time variable (expected T, T+1 "
+                    "and time(T))",
+                    s.location,
+                )
+            rd.roles[i] = Role.CONSTRAINT  # spans several time points
+            continue
+        if tvar is not None and tvar != TIME:
+            rule = rename_rule(rule, {tvar: TIME, **_clashes(rule, tvar)})
+        if tvar is not None:
+            rule = earliest_at_t(rd, rule)
+        rd.rules.append(Rul(i, rule, s.location, timed_rule))
+
+
+def earliest_at_t(rd: Reading, rule: Rule) -> Rule:
+    """``rule`` with its step renamed so that its earliest time point is ``T``: the frame
+    ``f(X,T) :- f(X,T-1), not a(X,T-1), time(T)`` is read as
+    ``f(X,T+1) :- f(X,T), not a(X,T), time(T+1)``, the same rule."""
+    offsets = [
+        off for a, _ in atoms_of(rule) if rd.is_timed(a) and (off := rd.offset(a)) is not None
+    ]
+    if not offsets or min(offsets) >= 0:
+        return rule
+    shifted = plus(Var(TIME), -min(offsets))
+    return map_rule(rule, lambda t: simplify(subst_term(t, {TIME: shifted})))
+
+
+def _clashes(rule: Rule, tvar: str) -> dict[str, str]:
+    names = rule_vars(rule)
+    if TIME in names and tvar != TIME:
+        return {TIME: fresh_name(TIME, names)}
+    return {}
