@@ -9,6 +9,7 @@ cannot represent (theory atoms, disjunctive heads, pools) is kept as source text
 
 from __future__ import annotations
 
+import os
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -16,7 +17,7 @@ from dataclasses import dataclass, field
 import clingo
 import clingo.ast as A
 
-from macrogen.errors import EncodingSyntaxError, SourceLocation
+from macrogen.errors import EncodingSyntaxError, InputError, SourceLocation
 from macrogen.fileio import read_text
 from macrogen.model import (
     NOT,
@@ -107,7 +108,8 @@ class Directive:
 class SourceStatement:
     """One statement as clingo parsed it, with its text and (when representable) its rule."""
 
-    kind: str  # rule, const, show, program, external, defined, other
+    # rule, const, show, program, external, defined, minimize, heuristic, project, other
+    kind: str
     text: str
     location: SourceLocation
     program: tuple[str, tuple[str, ...]]  # the #program part it belongs to
@@ -123,6 +125,13 @@ class SourceStatement:
     predicates: tuple[tuple[str, int], ...] = ()
     # for a raw rule with pools: the rules it stands for, when the model represents them
     alternatives: tuple[Rule, ...] = ()
+    # the statement in macrogen's internal form, when a dialect rewrote it (``text`` and
+    # ``location`` stay as written, for messages and for editing the file in place)
+    internal: str | None = None
+
+    @property
+    def internal_text(self) -> str:
+        return self.text if self.internal is None else self.internal
 
 
 @dataclass
@@ -133,14 +142,19 @@ class Parsed:
     directives: list[Directive] = field(default_factory=list)
     texts: dict[str, str] = field(default_factory=dict)
     raw: dict[str, list[A.AST]] = field(default_factory=dict)  # clingo's statements, per file
+    files: list[str] = field(default_factory=list)  # every file read, included ones too
+    includes: list[tuple[str, SourceLocation, str]] = field(default_factory=list)  # by, where, file
+    incmode: SourceLocation | None = None  # where `#include <incmode>.` stands, if it does
 
 
 def parse_sources(sources: Sequence[tuple[str, str]]) -> Parsed:
-    """Parse ``(name, text)`` pairs with clingo's parser, in order."""
+    """Parse ``(name, text)`` pairs with clingo's parser, in order; ``#include "file".`` is
+    read relative to the including file (relative to the working directory for a text that
+    is not a file), each file once, as clingo does."""
     parsed = Parsed()
+    seen: set[str] = set()
     for name, text in sources:
-        parsed.texts[name] = text
-        _parse_one(name, text, parsed)
+        _read_source(name, text, parsed, seen, ("base", ()), [])
     return parsed
 
 
@@ -149,63 +163,182 @@ def parse_program(paths: Iterable[str]) -> Parsed:
     return parse_sources([(str(p), read_text(p, "encoding")) for p in paths])
 
 
-def _check_characters(name: str, text: str) -> None:
-    """Refuse a character outside ASCII in the program text proper (strings and comments may
-    hold any): clingo reports it with a message cut inside the character's UTF-8 bytes, which
-    its Python binding cannot decode, and the process aborts."""
+Part = tuple[str, tuple[str, ...]]
+
+
+@dataclass(frozen=True)
+class _Include:
+    """An ``#include`` directive: where it stands in its file and what it names."""
+
+    start: int  # offset of '#' in the text
+    end: int  # offset after the closing '.'
+    location: SourceLocation
+    target: str
+    system: bool  # <incmode> rather than "file"
+
+
+def _read_source(
+    name: str, text: str, parsed: Parsed, seen: set[str], part: Part, stack: list[str]
+) -> None:
+    """Parse one file into ``parsed``, its includes read where they stand."""
+    key = os.path.normpath(os.path.abspath(name)) if os.path.isfile(name) else name
+    if key in seen:
+        return  # clingo reads a file once
+    seen.add(key)
+    parsed.texts[name] = text
+    parsed.files.append(name)
+    includes = _lex(name, text)
+    blanked = text
+    for inc in reversed(includes):  # clingo must not resolve them relative to the cwd
+        span = re.sub(r"[^\n]", " ", blanked[inc.start : inc.end])
+        blanked = blanked[: inc.start] + span + blanked[inc.end :]
+    statements = _parse_one(name, blanked, parsed)
+    starts = _line_starts(text)
+    pending = list(includes)
+    current = part
+    for stm in statements:
+        here = _offset_of(text, starts, stm.location)
+        while pending and pending[0].start < here:
+            current = _include(pending.pop(0), name, parsed, seen, current, stack)
+        if stm.kind == "program" and not stm.text.strip():
+            if stack or part != ("base", ()):
+                continue  # the implicit `#program base.` of an included file: not clingo's
+        if stm.kind == "program":
+            current = stm.program
+        else:
+            # an included file starts in its includer's part; after an include clingo
+            # continues the including file in the base part
+            stm.program = current
+        parsed.statements.append(stm)
+    for inc in pending:
+        current = _include(inc, name, parsed, seen, current, stack)
+
+
+def _line_starts(text: str) -> list[int]:
+    out = [0]
+    for i, c in enumerate(text):
+        if c == "\n":
+            out.append(i + 1)
+    return out
+
+
+def _offset_of(text: str, starts: list[int], loc: SourceLocation) -> int:
+    """Where a clingo location (columns in bytes) falls in ``text``."""
+    if not 0 < loc.line <= len(starts):
+        return len(text)
+    begin = starts[loc.line - 1]
+    line = text[begin : starts[loc.line] if loc.line < len(starts) else len(text)]
+    col = len(line.encode("utf-8")[: max(loc.column - 1, 0)].decode("utf-8", "ignore"))
+    return begin + col
+
+
+def _include(
+    inc: _Include, includer: str, parsed: Parsed, seen: set[str], part: Part, stack: list[str]
+) -> Part:
+    """Read one include; return the part the including file continues in."""
+    if inc.system:
+        if inc.target != "incmode":
+            raise EncodingSyntaxError(
+                f"#include <{inc.target}>: the only clingo library macrogen reads is <incmode>",
+                inc.location,
+            )
+        if parsed.incmode is None:
+            parsed.incmode = inc.location
+        return part
+    base = os.path.dirname(includer) if os.path.isfile(includer) else ""
+    path = os.path.normpath(os.path.join(base, inc.target))
+    if path in stack or path == includer:
+        return ("base", ())
+    try:
+        text = read_text(path, "included file")
+    except InputError as exc:
+        raise InputError(
+            f"cannot read the included file '{inc.target}' ({path}): {exc.message}",
+            inc.location,
+        ) from None
+    parsed.includes.append((includer, inc.location, path))
+    _read_source(path, text, parsed, seen, part, [*stack, includer])
+    return ("base", ())
+
+
+_INCLUDE = re.compile(r'#include\s*(?:"((?:[^"\\\n]|\\.)*)"|<([A-Za-z_][A-Za-z0-9_]*)>)\s*\.')
+
+
+def _lex(name: str, text: str) -> list[_Include]:
+    """The ``#include`` directives of a program text, outside comments and strings.
+
+    Also refuses a character outside ASCII in the program text proper (strings and comments
+    may hold any): clingo reports it with a message cut inside the character's UTF-8 bytes,
+    which its Python binding cannot decode, and the process aborts."""
+    found: list[_Include] = []
     i, n = 0, len(text)
     line, start = 1, 0  # line number and the index where it starts
     while i < n:
         c = text[i]
+        end = i + 1
         if c == "\n":
             line, start = line + 1, i + 1
         elif c == "%":
-            if text.startswith("%*", i):
-                end, depth = i + 2, 1  # block comments nest
-                while depth and end < n:
-                    if text.startswith("%*", end):
-                        depth, end = depth + 1, end + 2
-                    elif text.startswith("*%", end):
-                        depth, end = depth - 1, end + 2
-                    else:
-                        end += 1
-            else:
-                end = text.find("\n", i)
-                end = n if end < 0 else end
-            line += text.count("\n", i, end)
-            nl = text.rfind("\n", i, end)
-            start = start if nl < 0 else nl + 1
-            i = end
-            continue
+            end = _comment_end(text, i)
         elif c == '"':
             j = i + 1
             while j < n and text[j] != '"' and text[j] != "\n":
                 j += 2 if text[j] == "\\" else 1
-            i = min(j + 1, n)
-            continue
+            end = min(j + 1, n)
+        elif c == "#" and text.startswith("#include", i):
+            m = _INCLUDE.match(text, i)
+            where = SourceLocation(name, line, i - start + 1)
+            if m is None:
+                raise EncodingSyntaxError('expected #include "file". or #include <incmode>.', where)
+            target = m.group(1) if m.group(1) is not None else m.group(2)
+            found.append(_Include(i, m.end(), where, target, m.group(1) is None))
+            end = m.end()
         elif ord(c) > 127:
             raise EncodingSyntaxError(
                 f"unexpected character {c!r}: outside strings and comments a clingo program "
                 "is ASCII",
                 SourceLocation(name, line, i - start + 1),
             )
-        i += 1
+        if end > i + 1:
+            line += text.count("\n", i, end)
+            nl = text.rfind("\n", i, end)
+            start = start if nl < 0 else nl + 1
+        i = end
+    return found
 
 
-def _parse_one(name: str, text: str, parsed: Parsed) -> None:
-    _check_characters(name, text)
+def _comment_end(text: str, i: int) -> int:
+    """The end of the comment that starts at ``i`` (block comments nest)."""
+    n = len(text)
+    if not text.startswith("%*", i):
+        end = text.find("\n", i)
+        return n if end < 0 else end
+    end, depth = i + 2, 1
+    while depth and end < n:
+        if text.startswith("%*", end):
+            depth, end = depth + 1, end + 2
+        elif text.startswith("*%", end):
+            depth, end = depth - 1, end + 2
+        else:
+            end += 1
+    return end
+
+
+def _parse_one(name: str, text: str, parsed: Parsed) -> list[SourceStatement]:
+    """The statements of one text (includes already blanked out)."""
     messages: list[str] = []
     lines = text.encode("utf-8").split(b"\n")
     lines = [ln + b"\n" for ln in lines[:-1]] + lines[-1:]
     program: list[tuple[str, tuple[str, ...]]] = [("base", ())]
 
     raw: list[A.AST] = []
+    statements: list[SourceStatement] = []
 
     def on_statement(stm: A.AST) -> None:
         if stm.ast_type == A.ASTType.Comment:
             return
         raw.append(stm)
-        parsed.statements.append(_statement(stm, lines, program))
+        statements.append(_statement(stm, lines, program))
 
     try:
         A.parse_string(
@@ -224,11 +357,12 @@ def _parse_one(name: str, text: str, parsed: Parsed) -> None:
             Directive(m.group("kind"), m.group("body"), SourceLocation(name, line, column))
         )
     # clingo names the file "<string>"; put the real name in every location.
-    for stm in parsed.statements:
+    for stm in statements:
         if stm.location.file == "<string>":
             stm.location = SourceLocation(name, stm.location.line, stm.location.column)
             if stm.rule is not None:
                 stm.rule = Rule(stm.rule.head, stm.rule.body, stm.location)
+    return statements
 
 
 def check_safety(parsed: Parsed, files: Iterable[str] | None = None) -> None:
@@ -343,9 +477,24 @@ def _statement(
         return SourceStatement("external", text, loc, part, external=atom)
     if t == A.ASTType.Defined:
         return SourceStatement("defined", text, loc, part)
+    if t in _PASSING:
+        return SourceStatement(
+            _PASSING[t], text, loc, part, raw=True, predicates=tuple(sorted(_predicates(stm)))
+        )
     return SourceStatement(
         "other", text, loc, part, raw=True, predicates=tuple(sorted(_predicates(stm)))
     )
+
+
+# Statements that choose among answer sets or only show them, never change which exist: they
+# pass through to the macro encoding as written and stay out of macrogen's internal program.
+_PASSING = {
+    A.ASTType.Minimize: "minimize",
+    A.ASTType.Heuristic: "heuristic",
+    A.ASTType.ProjectAtom: "project",
+    A.ASTType.ProjectSignature: "project",
+}
+PASSING_KINDS = frozenset(_PASSING.values()) | {"show"}
 
 
 def _unpooled(stm: A.AST, loc: SourceLocation) -> tuple[Rule, ...]:

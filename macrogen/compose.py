@@ -59,6 +59,7 @@ from macrogen.model import (
     Sym,
     Term,
     Var,
+    Via,
     map_terms,
     term_vars,
 )
@@ -924,7 +925,10 @@ class _Composer:
             for e in dels:
                 eq = [Cmp("=", x, t) for x, t in zip(xs, e.atom.args, strict=True) if t != WILD]
                 cond = [self._at_stage(c, k - 1) for c in e.condition]
-                self.rules.append(Rule(killed, (m, Lit(prev), *eq, *cond)))
+                # a strong-negation delete is derived whether or not its atom holds (so it
+                # clashes with an add of the same step); only a wildcard needs the atom
+                held = [] if e.via == Via.STRONGNEG and WILD not in e.atom.args else [Lit(prev)]
+                self.rules.append(Rule(killed, (m, *held, *eq, *cond)))
         body: list[BodyLit] = [m, Lit(prev)]
         if killed is not None:
             body.append(Lit(killed, NOT))
@@ -1045,7 +1049,7 @@ class _Composer:
                 for e in b.schema.delete
                 if e.atom.pred == pred and len(e.atom.args) == arity
             )
-            if strong and len(touching) > 1:
+            if strong and (len(touching) > 1 or _meets_own_delete(touching[0], pred, arity)):
                 # a delete by strong negation must match the state at its own step exactly
                 # (f and -f cannot both hold): follow the intermediate states
                 a, c, d = self._simulated_effects(pred, arity, n)
@@ -1183,12 +1187,17 @@ class _Composer:
         """Counterparts of the steps' registry rules: the step's action term becomes the
         macro's, reads go to the state at the step."""
         mterm = Fn(self.name, tuple(Var(p) for p in self.params))
+        # the study registers `action(T, a(X,T))`: the step inside the term too
+        mterm_t = Fn(self.name, (*mterm.args, TIME))
         out: list[Rule] = []
         for b in steps:
             aterm = Fn(b.action.name, b.args)
+            aterm_t = Fn(b.action.name, (*b.args, TIME))
 
-            def to_macro(x: Term, aterm: Term = aterm) -> Term | None:
-                return mterm if x == aterm else None
+            def to_macro(x: Term, aterm: Term = aterm, aterm_t: Term = aterm_t) -> Term | None:
+                if x == aterm:
+                    return mterm
+                return mterm_t if x == aterm_t else None
 
             for r in b.schema.registry:
                 assert isinstance(r.head, Atom)
@@ -1203,6 +1212,17 @@ class _Composer:
 
 
 # ---------------------------------------------------------------------------------------------
+
+
+def _meets_own_delete(b: _Bound, pred: str, arity: int) -> bool:
+    """A step that may add what it deletes by strong negation (then it does not apply)."""
+    mine = [e for e in (*b.schema.add, *b.schema.conditional) if _same(e.atom, pred, arity)]
+    dels = [e for e in b.schema.delete if _same(e.atom, pred, arity)]
+    return any(_meet(a.atom.args, d.atom.args) is not None for a in mine for d in dels)
+
+
+def _same(a: Atom, pred: str, arity: int) -> bool:
+    return a.pred == pred and len(a.args) == arity
 
 
 def _static_atoms(static: Sequence[BodyLit]) -> list[Atom]:

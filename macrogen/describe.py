@@ -117,8 +117,27 @@ def action_json(a: ActionSchema, domain: Domain) -> dict[str, Any]:
         "conditional": _effects(a.conditional, domain),
         "constraints": [_constraint(c, domain, a) for c in a.constraints],
         "registry": [_untimed_rule(r, domain, a) for r in a.registry],
+        "steps": [str(g) for g in a.time_guard],
         "location": str(a.location) if a.location else None,
     }
+
+
+def _unusual_steps(a: ActionSchema, domain: Domain) -> list[str]:
+    """The time guard of an action when it says more than ``time(T)`` and the horizon's
+    bound (``T > 0``: the action never occurs at the first step)."""
+    out = []
+    for g in a.time_guard:
+        if isinstance(g, Lit) and g.atom.pred == domain.time_pred and g.atom.args == (Var("T"),):
+            continue
+        if (
+            isinstance(g, Cmp)
+            and g.op == "<"
+            and g.left == Var("T")
+            and str(g.right) == str(domain.horizon)
+        ):
+            continue
+        out.append(str(g))
+    return out
 
 
 def domain_json(domain: Domain) -> dict[str, Any]:
@@ -128,6 +147,7 @@ def domain_json(domain: Domain) -> dict[str, Any]:
         "statics": [str(s) for s in domain.statics],
         "auxiliaries": [str(x) for x in domain.auxiliaries],
         "horizon": domain.horizon,
+        "convention": str(domain.convention or "internal"),
     }
 
 
@@ -144,6 +164,7 @@ def action_text(a: ActionSchema, domain: Domain) -> str:
         ("cond add", data["conditional"]),
         ("constraint", [c["constraint"] for c in data["constraints"]]),
         ("registry", data["registry"]),
+        ("steps", _unusual_steps(a, domain)),
     ]
     for label, items in rows:
         if not items:
@@ -165,5 +186,6 @@ def domain_text(domain: Domain) -> str:
         + "\nauxiliaries  "
         + (", ".join(str(x) for x in domain.auxiliaries) or "-")
         + f"\nhorizon      {domain.horizon or '-'}"
+        + f"\nconvention   {domain.convention or 'internal'}"
     )
     return "\n\n".join(parts) + "\n"

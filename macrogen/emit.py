@@ -46,6 +46,7 @@ from macrogen.model import (
     Term,
     Var,
 )
+from macrogen.parse.dialects import writer_for
 from macrogen.timing import analyse
 
 __all__ = ["emit"]
@@ -133,7 +134,17 @@ class _Writer:
         self.only = only_macros
         self.frame_extra: dict[int, list[BodyLit]] = {}
         self.delete_rules: dict[str, list[Rule]] = {}
+        self.back = writer_for(domain)
+        # the predicates the macro encoding adds, all of the step: written like actions
+        self.new: set[tuple[str, int]] = set()
+        for sec in self.macros:
+            self.new.add((sec.name, len(sec.comp.macro.schema.params) + 1))
+            self.new.update((sig.name, sig.arity) for sig in sec.comp.aux)
         self._plan_deletes()
+
+    def _text(self, rule: Rule) -> str:
+        """An internal rule as the encoding's own convention writes it."""
+        return str(self.back.rule(rule, self.new))
 
     # -- literals ------------------------------------------------------------------------------
 
@@ -143,7 +154,12 @@ class _Writer:
             return Lit(self.d.timed(b.atom, T), b.sign)
         return b
 
-    def _scaffold(self) -> list[BodyLit]:
+    def _scaffold(self, sec: _Section | None = None) -> list[BodyLit]:
+        """The steps at which a macro may occur: those of its first step."""
+        if sec is not None:
+            first = self.d.action(sec.comp.macro.steps[0].action)
+            if first is not None and first.time_guard:
+                return list(first.time_guard)
         out: list[BodyLit] = []
         if self.d.time_pred:
             out.append(Lit(Atom(self.d.time_pred, (T,))))
@@ -236,6 +252,7 @@ class _Writer:
         body: list[BodyLit] = [Lit(sec.atom), Lit(self.d.timed(Atom(e.atom.pred, args), T))]
         body.extend(self._timed(c) for c in e.condition)
         defining = Rule(Atom(name, (*args, T)), tuple(body))
+        self.new.add((name, len(args) + 1))
         return Lit(Atom(name, (*head_args, T)), NOT), [defining]
 
     def _strongneg_rule(self, sec: _Section, e: Effect) -> Rule:
@@ -283,10 +300,10 @@ class _Writer:
             return f"% (macros only: the choice rule of {', '.join(s.actions)} is not used)"
         if s.role == "frame" and i in self.frame_extra and s.rule is not None:
             rule = s.rule
-            return str(Rule(rule.head, (*rule.body, *self.frame_extra[i]), rule.location))
+            return self._text(Rule(rule.head, (*rule.body, *self.frame_extra[i]), rule.location))
         if s.role == "concurrency" and s.rule is not None:
-            rule = self._extend_concurrency(s.rule)
-            return None if rule is None else str(rule)
+            extended = self._extend_concurrency(s.rule)
+            return None if extended is None else self._text(extended)
         return None
 
     def _extend_concurrency(self, rule: Rule) -> Rule | None:
@@ -359,7 +376,7 @@ class _Writer:
         rules: list[Rule] = []
         choice_body = [
             *a.static,
-            *self._scaffold(),
+            *self._scaffold(sec),
             *(Lit(self.d.timed(p, T)) for p in a.pre),
             *(Lit(self.d.timed(p, T), NOT) for p in a.pre_neg),
             *a.pre_other,
@@ -374,7 +391,7 @@ class _Writer:
         rules.extend(sec.comp.rules)
         for c in a.constraints:
             rules.append(Rule(None, (Lit(sec.atom), *(self._timed(b) for b in c.body))))
-        lines.extend(str(r) for r in _unique(rules))
+        lines.extend(self._text(r) for r in _unique(rules))
         if show:
             lines.append(f"#show {m.name}/{len(a.params) + 1}.")
         return "\n".join(lines) + "\n"

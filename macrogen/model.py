@@ -483,6 +483,9 @@ class ActionSchema:
     pre_other: tuple[BodyLit, ...] = ()
     # Upper bound of the action's choice rule, when it has one: `{ a(X,T) : c(X) } 1`.
     choice_upper: Term | None = None
+    # The time scaffolding of the choice rule (`time(T), T < timemax`), time argument kept:
+    # the steps at which the action may occur. A macro takes its first step's.
+    time_guard: tuple[BodyLit, ...] = ()
 
     @property
     def arity(self) -> int:
@@ -560,6 +563,9 @@ class Domain:
     derived: tuple[Signature, ...] = ()
     # the unary predicate of the time steps (`time/1`), when the encoding has one
     time_pred: str | None = None
+    # how the encoding as written differs from the internal form (a Convention of
+    # macrogen.parse.dialects; typed loosely here, the model imports no stage)
+    convention: object = None
 
     def action(self, name: str) -> ActionSchema | None:
         for a in self.actions:
@@ -622,6 +628,13 @@ class Statement:
     rule: Rule | None = None
     actions: tuple[str, ...] = ()
     fluent: Signature | None = None
+    # the statement in the internal form (``text`` is as written); empty for a statement that
+    # is not part of the internal program (#minimize, #heuristic, #show: they pass through)
+    internal: str | None = None
+
+    @property
+    def internal_text(self) -> str:
+        return self.text if self.internal is None else self.internal
 
 
 # ---------------------------------------------------------------------------------------------

@@ -59,11 +59,17 @@ ACTION, STATE = "action", "state"
 
 @dataclass(frozen=True)
 class TimeRef:
-    """What stands at a time argument: ``var + offset``, a number, or the horizon."""
+    """What stands at a time argument: ``var + offset``, a number, or the horizon (``H``, or
+    ``H + horizon_offset`` as in the goal ``f(X,timemax+1)``)."""
 
     offset: int | None = None  # relative to the rule's time variable
     absolute: int | None = None
     horizon: bool = False
+    horizon_offset: int = 0
+
+    @property
+    def at_horizon(self) -> bool:
+        return self.horizon and self.horizon_offset == 0
 
 
 @dataclass
@@ -77,6 +83,7 @@ class TimeModel:
     multishot: bool = False
     step_param: str | None = None
     statics: set[Key] = field(default_factory=set)  # declared static: never time-indexed
+    declared_fluents: set[Key] = field(default_factory=set)  # %@fluent, arity with time
 
     def is_timed(self, atom: Atom) -> bool:
         return (atom.pred, len(atom.args)) in self.positions
@@ -151,8 +158,10 @@ def time_ref(term: Term, var: str | None, horizon: str | None) -> TimeRef | None
     """Read a time argument relative to ``var``; ``None`` when it is none of the forms."""
     if isinstance(term, Num):
         return TimeRef(absolute=term.value)
-    if isinstance(term, Sym) and horizon is not None and term.name == horizon:
-        return TimeRef(horizon=True)
+    if horizon is not None:
+        k = _horizon_offset(term, horizon)
+        if k is not None:
+            return TimeRef(horizon=True, horizon_offset=k)
     if var is None:
         return None
     off = _offset(term, var)
@@ -169,6 +178,43 @@ def _offset(term: Term, var: str) -> int | None:
         if term.op == "+" and isinstance(right, Var) and right.name == var:
             if isinstance(left, Num):
                 return left.value
+    return None
+
+
+def _horizon_offset(term: Term, horizon: str) -> int | None:
+    """``k`` when ``term`` is the horizon constant plus ``k`` (``H``, ``H+1``, ``H-1``)."""
+    if isinstance(term, Sym):
+        return 0 if term.name == horizon else None
+    if isinstance(term, BinOp) and term.op in "+-" and isinstance(term.right, Num):
+        inner = _horizon_offset(term.left, horizon)
+        if inner is not None:
+            return inner + (term.right.value if term.op == "+" else -term.right.value)
+    if isinstance(term, BinOp) and term.op == "+" and isinstance(term.left, Num):
+        inner = _horizon_offset(term.right, horizon)
+        if inner is not None:
+            return inner + term.left.value
+    return None
+
+
+def constant_of(term: Term) -> str | None:
+    """The constant of an expression ``c``, ``c+k``, ``c-k`` (``timemax+1``), if it is one."""
+    if isinstance(term, Sym):
+        return term.name
+    if isinstance(term, BinOp) and term.op in "+-":
+        if isinstance(term.right, Num):
+            return constant_of(term.left)
+        if term.op == "+" and isinstance(term.left, Num):
+            return constant_of(term.right)
+    return None
+
+
+def interval_var(c: Cmp) -> tuple[str, Interval] | None:
+    """``(V, lo..hi)`` for the assignment ``V = lo..hi`` (either side)."""
+    if c.op != "=":
+        return None
+    for a, b in ((c.left, c.right), (c.right, c.left)):
+        if isinstance(a, Var) and not a.is_wild and isinstance(b, Interval):
+            return a.name, b
     return None
 
 
@@ -202,6 +248,7 @@ def analyse(
         if k[1] >= 1 and k not in (statics or set()):
             tm.positions[k] = k[1] - 1
     tm.statics = set(statics or ())
+    tm.declared_fluents = set(fluents or ())
     rules = [(i, s) for i, s in enumerate(parsed.statements) if s.rule is not None]
     step_parts = [s for s in parsed.statements if s.kind == "program" and s.name == "step"]
     if step_parts:
@@ -216,6 +263,13 @@ def analyse(
         tm.time_pred = _find_time_pred(rules, tm.positions, tm.statics)
         tm.horizon = horizon or _find_horizon(rules, tm.time_pred, parsed)
     _find_positions(tm, rules)
+    if not tm.multishot and tm.time_pred is None:
+        # time(T) only beside atoms whose time argument is known from other rules
+        tm.time_pred = _time_pred_of_vars(rules, tm)
+        if tm.time_pred is not None:
+            tm.positions = {k: v for k, v in tm.positions.items() if k != (tm.time_pred, 1)}
+            tm.positions.update({k: k[1] - 1 for k in extra_actions or set()})
+            _find_positions(tm, rules)
     _find_actions(tm, rules, extra_actions or set())
     _find_levels(tm, rules)
     return tm
@@ -293,6 +347,41 @@ def _find_time_pred(
     return fallback[0] if fallback else None
 
 
+def _time_pred_of_vars(rules: list[tuple[int, SourceStatement]], tm: TimeModel) -> str | None:
+    """The unary predicate that most often holds the time variable of a rule (``time(T)``
+    in ``{ a(X,T) } :- f(X,T), time(T).`` once ``f``'s time argument is known)."""
+    votes: Counter[str] = Counter()
+    for idx, s in rules:
+        rule = s.rule
+        assert rule is not None
+        var = tm.rule_var.get(idx)
+        if var is None:
+            continue
+        for b in rule.body:
+            if not (isinstance(b, Lit) and b.sign == POS and len(b.atom.args) == 1):
+                continue
+            if key(b.atom) in tm.statics or key(b.atom) in tm.actions:
+                continue
+            arg = b.atom.args[0]
+            if isinstance(arg, Var) and arg.name == var:
+                votes[b.atom.pred] += 1
+    # a unary predicate derived from time-indexed atoms is a 0-ary fluent, not the steps
+    derived: set[str] = set()
+    for _, s in rules:
+        rule = s.rule
+        assert rule is not None
+        head = rule.head
+        if isinstance(head, Atom) and len(head.args) == 1 and rule.body:
+            if _shifted_var(head.args[0]) or any(
+                key(a) in tm.positions and key(a) != key(head) for a, _ in atoms_of(rule)
+            ):
+                derived.add(head.pred)
+        elif isinstance(head, Choice):
+            derived.update(e.lit.atom.pred for e in head.elements)
+    ranked = [n for n, _ in votes.most_common() if n not in derived]
+    return ranked[0] if ranked else None
+
+
 def _time_vars(rule: Rule, tm: TimeModel) -> set[str]:
     found: set[str] = set()
     if tm.multishot:
@@ -311,8 +400,13 @@ def _time_vars(rule: Rule, tm: TimeModel) -> set[str]:
             found.add(a.args[pos].name)  # type: ignore[union-attr]
     if tm.horizon is not None:
         for c in _comparisons(rule):
+            iv = interval_var(c)
+            if iv is not None:
+                if tm.horizon in {constant_of(iv[1].lo), constant_of(iv[1].hi)}:
+                    found.add(iv[0])
+                continue
             for side, other in ((c.left, c.right), (c.right, c.left)):
-                if isinstance(other, Sym) and other.name == tm.horizon:
+                if constant_of(other) == tm.horizon and not any(term_vars(other)):
                     found.update(term_vars(side))
     return found
 
@@ -337,9 +431,16 @@ def _find_horizon(
         for a, _ in atoms_of(rule):
             tvars.update(v for t in a.args if (v := _shifted_var(t)))
         for c in _comparisons(rule):
+            iv = interval_var(c)
+            if iv is not None:
+                name = constant_of(iv[1].hi)
+                if name is not None:
+                    compared[name] += 1  # T = 1..n: the time steps, bounded by n
+                continue
             for side, other in ((c.left, c.right), (c.right, c.left)):
-                if isinstance(other, Sym) and set(term_vars(side)) & tvars:
-                    compared[other.name] += 1
+                name = constant_of(other)
+                if name is not None and set(term_vars(side)) & tvars:
+                    compared[name] += 1
     consts = {s.name for s in parsed.statements if s.kind == "const"}
     for pool in (compared, facts):
         if pool:
@@ -386,7 +487,7 @@ def _is_time_term(t: Term, tvar: str | None, tm: TimeModel) -> bool:
         return _param_offset(t, tm.step_param) is not None
     if tvar is not None and _offset(t, tvar) is not None:
         return True
-    return isinstance(t, Sym) and tm.horizon is not None and t.name == tm.horizon
+    return tm.horizon is not None and _horizon_offset(t, tm.horizon) is not None
 
 
 def _param_offset(t: Term, param: str | None) -> int | None:

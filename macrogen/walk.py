@@ -16,7 +16,7 @@ included everywhere):
 from __future__ import annotations
 
 import itertools
-from collections.abc import Hashable, Iterable, Iterator, Mapping
+from collections.abc import Callable, Hashable, Iterable, Iterator, Mapping
 from typing import TypeVar
 
 from macrogen.model import (
@@ -41,6 +41,7 @@ __all__ = [
     "dedup",
     "fresh_name",
     "lit_vars",
+    "map_atoms",
     "rename_rule",
     "rename_term",
     "rule_vars",
@@ -165,3 +166,32 @@ def cmp_free(b: BodyLit) -> Iterator[tuple[Atom, bool]]:
     if isinstance(b, Cmp):
         return iter(())
     return body_atoms(b)
+
+
+def map_atoms(rule: Rule, fn: Callable[[Atom], Atom]) -> Rule:
+    """``rule`` with ``fn`` applied to every atom: the head (choice elements and their
+    conditions too), body literals, conditional literals, aggregate elements."""
+
+    def lit(x: Lit | Cmp) -> Lit | Cmp:
+        return Lit(fn(x.atom), x.sign) if isinstance(x, Lit) else x
+
+    def cond(c: CondLit) -> CondLit:
+        return CondLit(Lit(fn(c.lit.atom), c.lit.sign), tuple(map(lit, c.condition)))
+
+    def body(b: BodyLit) -> BodyLit:
+        if isinstance(b, Lit | Cmp):
+            return lit(b)
+        if isinstance(b, CondLit):
+            return cond(b)
+        elements = tuple(
+            cond(e) if isinstance(e, CondLit) else AggElem(e.terms, tuple(map(lit, e.condition)))
+            for e in b.elements
+        )
+        return Agg(b.function, elements, b.left, b.right, b.sign)
+
+    head = rule.head
+    if isinstance(head, Atom):
+        head = fn(head)
+    elif isinstance(head, Choice):
+        head = Choice(tuple(map(cond, head.elements)), head.lower, head.upper)
+    return Rule(head, tuple(map(body, rule.body)), rule.location)

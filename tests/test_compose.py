@@ -428,3 +428,26 @@ def test_emitted_macro_equals_its_steps_under_clingo(data: st.DataObject) -> Non
         if result is not None:
             want[tuple(binding[p] for p in params)] = result
     assert got == want, spec
+
+
+def test_a_step_that_adds_what_it_deletes_by_strong_negation_never_applies() -> None:
+    """Found by the property above: `b` derives q(X,X) and -q(X,X), so it never applies,
+    and neither does a macro that ends with it, even when no other step touches q."""
+    text = (
+        "obj(1..3).\n"
+        "{ a(X,T) } :- obj(X), time(T), T < timemax, p(X,T).\n"
+        "p(X,T+1) :- a(X,T).\n"
+        "{ b(X,T) } :- obj(X), time(T), T < timemax, p(X,T).\n"
+        "q(X,X,T+1) :- b(X,T).\n"
+        "-q(X,X,T+1) :- b(X,T).\n"
+        "p(V1,T+1) :- p(V1,T), time(T), T < timemax.\n"
+        "q(V1,V2,T+1) :- q(V1,V2,T), time(T), T < timemax, not -q(V1,V2,T+1).\n"
+    )
+    domain = read_domain_text(text, "strong.lp")
+    (comp,) = _compose(domain, "macro m = a(A) ; b(A).")
+    program = emit(domain, [comp], sources={"strong.lp": text})
+    for step in ("a(1,0)", "m(1,0)"):
+        ctl = clingo.Control(["--warn=none", "-c", "timemax=1"])
+        ctl.add("base", [], program + f"time(0..timemax). p(1,0).\n:- not {step}.\n")
+        ctl.ground([("base", [])])
+        assert ctl.solve().satisfiable == (step == "a(1,0)"), step

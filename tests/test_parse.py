@@ -61,6 +61,7 @@ def schemas(domain: Domain) -> dict[str, dict[str, Any]]:
     for a in domain.actions:
         data = action_json(a, domain)
         data.pop("location")
+        data.pop("steps")  # the time guard as written: the forms of one encoding differ in it
         for c in data["constraints"]:
             c.pop("location")
         out[a.name] = data
@@ -674,12 +675,18 @@ def test_rules_written_from_their_later_step() -> None:
     assert (later["a"]["add"], later["a"]["del"]) == (["g(X)"], ["f(X)"])
 
 
-def test_lower_bounds_of_the_step_are_conditions() -> None:
-    got = read(
+def text_with_lower_bound() -> str:
+    return (
         "{ a(X,T) } :- p(X), time(T), T < timemax, T > 0.\n"
         "f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T).\n"
     )
-    assert got["a"]["static"] == ["p(X)", "T > 0"]
+
+
+def test_bounds_of_the_step_are_the_actions_time_guard() -> None:
+    got = read(text_with_lower_bound())
+    domain = read_domain_text(HEAD + text_with_lower_bound(), "idiom.lp")
+    assert got["a"]["static"] == ["p(X)"]
+    assert [str(g) for g in domain.actions[0].time_guard] == ["time(T)", "T < timemax", "T > 0"]
 
 
 def test_frame_rules_of_one_fluent_must_agree() -> None:
@@ -807,14 +814,6 @@ BAD = [
         id="action-without-time",
     ),
     pytest.param(
-        "{ a(T,X) } :- p(X), time(T), T < timemax.\n"
-        "f(X,T+1) :- a(T,X).\n"
-        "f(X,T+1) :- f(X,T), time(T), T < timemax.\n",
-        ClassificationError,
-        "bad.lp:3:1: the time step of the action a/2 is argument 1",
-        id="time-not-last",
-    ),
-    pytest.param(
         "{ a(X,T) } :- p(X), time(T), T < timemax.\n"
         "g(X,T+1) :- a(X,T).\n"
         "f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T).\n",
@@ -846,17 +845,11 @@ BAD = [
     ),
     pytest.param(
         "{ a(X,T) } :- p(X), time(T), T < timemax, f(X,T-1).\n"
-        "f(X,T) :- f(X,T-1), time(T), not a(X,T).\n",
+        "f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T).\n",
         ClassificationError,
-        "bad.lp:3:1: the action a(X,T+1) is chosen at another step than the state its choice",
-        id="action-indexed-by-the-step-it-leads-to",
-    ),
-    pytest.param(
-        "{ a(X,T) } :- p(X), time(T), T < timemax.\n"
-        "f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T+1).\n",
-        ClassificationError,
-        "bad.lp:4:1: the frame of f waits on a(X,T+1): its exceptions are the actions of the",
-        id="frame-exception-at-another-step",
+        "bad.lp:3:1: this rule reads the state one step before the action (the action at t "
+        "reads t-1), but the rule at bad.lp:4:1 reads it at the action's own step",
+        id="two-time-conventions",
     ),
     pytest.param(
         "{ a(X,T) } :- p(X), time(T), T < timemax.\n"

@@ -29,20 +29,20 @@ settle what structure cannot (:mod:`.directives`).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 
 from macrogen.asp import Parsed, check_safety, parse_program, parse_sources
 from macrogen.errors import ClassificationError
 from macrogen.model import ActionSchema, Choice, Domain, Role, Signature, Statement
 from macrogen.parse.actions import action_schema
+from macrogen.parse.dialects import Convention, normalize
 from macrogen.parse.directives import read_directives
 from macrogen.parse.effects import with_effects
 from macrogen.parse.frames import find_frames
-from macrogen.parse.multishot import MULTISHOT_HORIZON, from_multishot
 from macrogen.parse.reading import TIME, Reading
 from macrogen.parse.roles import classify_rest
 from macrogen.parse.rules import collect_rules, head_text
-from macrogen.timing import ACTION, Key, analyse
+from macrogen.timing import ACTION, Key, TimeModel, analyse
 from macrogen.walk import atoms_of
 
 __all__ = ["load_domain", "read_domain", "read_domain_text"]
@@ -61,8 +61,18 @@ def read_domain_text(text: str, name: str = "<encoding>") -> Domain:
     return read_domain(parse_sources([(name, text)]), [name])
 
 
-def read_domain(parsed: Parsed, files: Sequence[str]) -> Domain:
-    rd = _start(parsed, list(files))
+def read_domain(
+    parsed: Parsed, files: Sequence[str], dialects: Collection[str] | None = None
+) -> Domain:
+    declared, _ = read_directives(parsed)
+
+    def find(p: Parsed) -> TimeModel:
+        return analyse(
+            p, declared["action"], fluents=declared["fluent"], statics=declared["static"]
+        )
+
+    internal, convention = normalize(parsed, dialects, find)
+    rd = _start(internal, [*files, *(f for f in parsed.files if f not in files)])
     _check_time_found(rd)
     collect_rules(rd)
     _check_actions_found(rd)
@@ -71,19 +81,14 @@ def read_domain(parsed: Parsed, files: Sequence[str]) -> Domain:
     _check_time_argument_last(rd)
     actions = [with_effects(rd, action_schema(rd, k), k, frames) for k in rd.tm.actions]
     classify_rest(rd)
-    return _domain(rd, actions)
+    return _domain(rd, actions, convention)
 
 
 def _start(parsed: Parsed, files: list[str]) -> Reading:
     declared, declared_at = read_directives(parsed)
-    horizon = None
-    if any(s.kind == "program" and s.name == "step" for s in parsed.statements):
-        parsed = from_multishot(parsed)
-        horizon = MULTISHOT_HORIZON
     tm = analyse(
         parsed,
         declared["action"],
-        horizon,
         fluents=declared["fluent"],
         statics=declared["static"],
     )
@@ -143,7 +148,7 @@ def _statics(rd: Reading) -> set[Key]:
     return out | rd.declared["static"]
 
 
-def _domain(rd: Reading, actions: list[ActionSchema]) -> Domain:
+def _domain(rd: Reading, actions: list[ActionSchema], convention: Convention) -> Domain:
     tm = rd.tm
     aux = sorted(k for k in tm.positions if k not in rd.fluents and k not in tm.actions)
     derived = sorted(k for k in aux if tm.levels.get(k) != ACTION)
@@ -160,6 +165,7 @@ def _domain(rd: Reading, actions: list[ActionSchema]) -> Domain:
                 None if r is None else r.rule,
                 rd.owner.get(i, ()),
                 rd.fluent_of.get(i),
+                s.internal_text,
             )
         )
     return Domain(
@@ -174,4 +180,5 @@ def _domain(rd: Reading, actions: list[ActionSchema]) -> Domain:
         time_positions=tuple(sorted((n, a, i) for (n, a), i in tm.positions.items())),
         derived=tuple(Signature(n, a) for n, a in derived),
         time_pred=tm.time_pred,
+        convention=convention,
     )

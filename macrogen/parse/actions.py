@@ -63,8 +63,10 @@ def action_schema(rd: Reading, k: Key) -> ActionSchema:
     pre: list[Atom] = []
     pre_neg: list[Atom] = []
     other: list[BodyLit] = []
+    guard: list[BodyLit] = []
     for b in body:
         if rd.is_scaffolding(b):
+            guard.append(b)
             continue
         kind = rd.literal_kind(b)
         if kind == "static":
@@ -92,6 +94,7 @@ def action_schema(rd: Reading, k: Key) -> ActionSchema:
         location=r.location,
         pre_other=tuple(other),
         choice_upper=r.rule.head.upper,
+        time_guard=tuple(guard),
     )
 
 

@@ -113,7 +113,8 @@ def _read_rule(
                 f"the auxiliary {head} of {k[0]} must be derived at T", r.location
             )
         rd.set_role(r, Role.REGISTRY, k[0])
-        found.registry.append(Rule(head, tuple(eqs) + tuple(body), r.location))
+        kept = tuple(b for b in body if not rd.is_scaffolding(b))  # the action bounds time
+        found.registry.append(Rule(head, tuple(eqs) + kept, r.location))
         return
     raise ClassificationError(
         f"the rule derives {head}, which has no time step, from the action {k[0]}: "

@@ -21,10 +21,20 @@ from macrogen.model import (
     Rule,
     Signature,
     Sym,
+    Term,
     map_terms,
     term_vars,
 )
-from macrogen.timing import ACTION, Key, TimeModel, TimeRef, key, offset_in, time_ref
+from macrogen.timing import (
+    ACTION,
+    Key,
+    TimeModel,
+    TimeRef,
+    interval_var,
+    key,
+    offset_in,
+    time_ref,
+)
 from macrogen.walk import atoms_of, cmp_free
 
 TIME = "T"  # the time variable of every rule stored in the model
@@ -116,23 +126,29 @@ class Reading:
         return True
 
     def is_scaffolding(self, b: BodyLit) -> bool:
-        """``time(T)`` and upper bounds of the step (``T < timemax``, ``T+1 <= timemax``,
-        ``timemax > T``, ``T < 5``): time, not domain. Other comparisons of the step, such as
-        ``T > 0``, are conditions of the rule."""
+        """``time(T)``, ``T = 0..timemax-1`` and bounds of the step (``T < timemax``,
+        ``T+1 <= timemax``, ``timemax > T``, ``T > 0``): time, not domain. An action keeps
+        its own as :attr:`~macrogen.model.ActionSchema.time_guard`."""
         if isinstance(b, Lit) and b.atom.pred == self.tm.time_pred and len(b.atom.args) == 1:
             return b.sign == POS
+        if isinstance(b, Cmp) and interval_var(b) is not None:
+            var, iv = interval_var(b)  # type: ignore[misc]
+            names = _constants(iv.lo) | _constants(iv.hi)
+            return (
+                var == TIME
+                and not any(term_vars(iv.lo))
+                and not any(term_vars(iv.hi))
+                and names <= {self.tm.horizon}
+            )
         if isinstance(b, Cmp):
             op, left, right = b.op, b.left, b.right
-            if op in (">", ">="):
-                op, left, right = ("<" if op == ">" else "<="), right, left
-            if op not in ("<", "<="):
+            if op not in ("<", "<=", ">", ">="):
                 return False
-            ref = time_ref(left, TIME, None)
-            if ref is None or ref.offset is None or any(term_vars(right)):
-                return False
-            names: set[str] = set()
-            map_terms(right, lambda x: names.add(x.name) if isinstance(x, Sym) else None)
-            return names <= {self.tm.horizon}
+            for side, other in ((left, right), (right, left)):
+                ref = time_ref(side, TIME, None)
+                if ref is None or ref.offset is None or any(term_vars(other)):
+                    continue
+                return _constants(other) <= {self.tm.horizon}
         return False
 
     def literal_kind(self, b: BodyLit) -> str:
@@ -163,3 +179,9 @@ class Reading:
         return [
             b for b in rule.body if isinstance(b, Lit) and b.sign == POS and self.is_action(b.atom)
         ]
+
+
+def _constants(t: Term) -> set[str]:
+    names: set[str] = set()
+    map_terms(t, lambda x: names.add(x.name) if isinstance(x, Sym) else None)
+    return names

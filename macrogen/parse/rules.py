@@ -9,7 +9,20 @@ static text otherwise.
 from __future__ import annotations
 
 from macrogen.errors import ClassificationError
-from macrogen.model import Choice, Role, Rule, Var, map_rule, plus, simplify
+from macrogen.model import (
+    BinOp,
+    BodyLit,
+    Choice,
+    Cmp,
+    Interval,
+    Num,
+    Role,
+    Rule,
+    Var,
+    map_rule,
+    plus,
+    simplify,
+)
 from macrogen.parse.reading import TIME, Reading, Rul
 from macrogen.timing import key
 from macrogen.walk import atoms_of, fresh_name, rename_rule, rule_vars, subst_term
@@ -82,7 +95,22 @@ def earliest_at_t(rd: Reading, rule: Rule) -> Rule:
     if not offsets or min(offsets) >= 0:
         return rule
     shifted = plus(Var(TIME), -min(offsets))
-    return map_rule(rule, lambda t: simplify(subst_term(t, {TIME: shifted})))
+    moved = map_rule(rule, lambda t: simplify(subst_term(t, {TIME: shifted})))
+    return Rule(moved.head, tuple(map(_solved_interval, moved.body)), moved.location)
+
+
+def _solved_interval(b: BodyLit) -> BodyLit:
+    """``T+k = lo..hi`` as ``T = lo-k..hi-k`` (clingo assigns a variable, not a sum)."""
+    if not (isinstance(b, Cmp) and b.op == "=" and isinstance(b.right, Interval)):
+        return b
+    left = b.left
+    if isinstance(left, BinOp) and left.op in "+-" and isinstance(left.right, Num):
+        k = left.right.value if left.op == "+" else -left.right.value
+        iv = b.right
+        lo = simplify(plus(iv.lo, -k))
+        hi = simplify(plus(iv.hi, -k))
+        return Cmp("=", left.left, Interval(lo, hi))
+    return b
 
 
 def _clashes(rule: Rule, tvar: str) -> dict[str, str]:

@@ -1,0 +1,169 @@
+"""Dialects: the conventions people write planning encodings in, read into one internal form.
+
+In: a parsed program (encoding, and instance files when they are known). Out: the same
+program in macrogen's **internal form** and a :class:`Convention` that says how the user's
+program differs from it, so that what macrogen writes back (the macro encoding, a plan's
+actions) comes out in the user's own convention.
+
+The internal form: one-shot (one ``#program base``); every time-indexed predicate takes the
+time step as its last argument; an action at ``T`` reads the state at ``T`` and writes
+``T+1``; the horizon constant ``H`` counts the steps (states ``0..H``, actions at
+``0..H-1``, the goal at ``H``); each choice rule chooses one action.
+
+Each dialect is a rewrite of the program into the internal form and its inverse for what is
+written back, applied in this order (see each module):
+
+=================  ===========================================================================
+``incmode``        ``#program base/step(t)/check(t)`` and ``query(t)``: the one-shot form
+``timearg``        the time step as another argument than the last (``at(T,X)``)
+``horizon``        the goal at ``timemax+1`` (the horizon constant one less than the steps)
+``shift``          the action at ``t`` reads ``t-1`` and writes ``t``
+``samestep``       effects written at the action's own step (``free(G,T) :- release(..,T)``),
+                   read for what they mean under one action per step
+=================  ===========================================================================
+
+``names`` restricts the dialects tried (the command line's ``--dialect``); what no dialect
+reads is refused later by the reader, with its place.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Collection
+from dataclasses import dataclass, field
+
+from macrogen.asp import Parsed
+from macrogen.errors import ClassificationError, InputError, SourceLocation
+from macrogen.model import Domain
+from macrogen.parse.dialects import horizon, samestep, shift, timearg
+from macrogen.parse.dialects.back import Back
+from macrogen.parse.dialects.incmode import MultiShot, is_multishot, to_one_shot
+from macrogen.timing import TimeModel
+from macrogen.timing import analyse as analyse_time
+
+__all__ = ["DIALECTS", "Back", "Convention", "MultiShot", "normalize", "writer_for"]
+
+DIALECTS = ("incmode", "timearg", "horizon", "shift", "samestep")
+
+
+@dataclass(frozen=True)
+class Convention:
+    """How a program differs from the internal form (empty: it is in the internal form)."""
+
+    multishot: MultiShot | None = None
+    # predicates whose time step is not the last argument: (name, arity, index)
+    time_args: tuple[tuple[str, int, int], ...] = ()
+    # the user's horizon constant is the internal one minus this (1 for a goal at timemax+1)
+    horizon_offset: int = 0
+    # the user's action at t is the internal action at t - action_shift (1: t reads t-1)
+    action_shift: int = 0
+    # effects that were written at the action's own step, moved to the next one
+    same_step: tuple[str, ...] = ()
+    # the horizon constant macrogen gave to time steps written as facts (none of the user's)
+    introduced_horizon: str | None = None
+    # the predicates moved by ``action_shift`` (internal keys)
+    shifted: tuple[tuple[str, int], ...] = ()
+    # the user's actions take the time step first (macros are written so too)
+    actions_time_first: bool = False
+    notes: tuple[str, ...] = field(default=(), compare=False)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The dialects this program is written in."""
+        out = []
+        if self.multishot is not None:
+            out.append("incmode")
+        if self.time_args:
+            out.append("timearg")
+        if self.horizon_offset:
+            out.append("horizon")
+        if self.action_shift:
+            out.append("shift")
+        if self.same_step:
+            out.append("samestep")
+        return tuple(out)
+
+    def __str__(self) -> str:
+        return ", ".join(self.names) or "internal"
+
+
+def normalize(
+    parsed: Parsed,
+    names: Collection[str] | None = None,
+    analyse: Callable[[Parsed], TimeModel] | None = None,
+) -> tuple[Parsed, Convention]:
+    """``parsed`` in the internal form, and the convention it was written in. ``analyse``
+    finds time in a program (the reader's, with its directives)."""
+    allowed = set(DIALECTS if names is None else names)
+    unknown = allowed - set(DIALECTS)
+    if unknown:
+        raise InputError(f"unknown dialect {sorted(unknown)[0]!r} (known: {', '.join(DIALECTS)})")
+    find = analyse or time_model
+    multishot = None
+    if is_multishot(parsed):
+        if "incmode" not in allowed:
+            raise ClassificationError(
+                "a multi-shot program (#program step/check): read it with the incmode dialect",
+                _first(parsed),
+            )
+        parsed, multishot = to_one_shot(parsed)
+    tm = find(parsed)
+    moved: timearg.Moved = ()
+    if "timearg" in allowed:
+        moved = timearg.moved_predicates(tm)
+        if moved:
+            parsed = timearg.to_last(parsed, moved)
+            tm = find(parsed)
+    parsed, introduced = horizon.constant_for_facts(parsed, tm)
+    if introduced:
+        tm = find(parsed)
+    offset = horizon.goal_offset(parsed, tm) if "horizon" in allowed else 0
+    if offset and tm.horizon is not None:
+        parsed = horizon.shifted(parsed, tm.horizon, offset)
+        tm = find(parsed)
+    action_shift = shift.detect(parsed, tm) if "shift" in allowed else 0
+    shifted: tuple[tuple[str, int], ...] = ()
+    if action_shift:
+        shifted = shift.step_level_keys(parsed, tm)
+        parsed = shift.shift_actions(parsed, tm, action_shift)
+        tm = find(parsed)
+    same: list[int] = []
+    if "samestep" in allowed:
+        _, fluents = shift.step_levels(parsed, tm)
+        same = samestep.same_step_effects(parsed, tm, fluents)
+        parsed = samestep.move_same_step(parsed, tm, fluents, same)
+    convention = Convention(
+        multishot=multishot,
+        time_args=moved,
+        horizon_offset=offset,
+        action_shift=action_shift,
+        same_step=tuple(str(parsed.statements[i].location) for i in same),
+        introduced_horizon=introduced,
+        shifted=shifted,
+        actions_time_first=bool(tm.actions) and all((n, a, 0) in moved for n, a in tm.actions),
+    )
+    return parsed, convention
+
+
+def writer_for(domain: Domain) -> Back:
+    """How to write internal rules of ``domain`` in its encoding's own convention."""
+    conv = domain.convention if isinstance(domain.convention, Convention) else Convention()
+    return Back(
+        time_args=conv.time_args,
+        horizon_offset=conv.horizon_offset,
+        action_shift=conv.action_shift,
+        shifted=frozenset(conv.shifted),
+        timed=frozenset((n, a) for n, a, _ in domain.time_positions),
+        horizon=domain.horizon,
+        new_time_first=conv.actions_time_first,
+    )
+
+
+def time_model(parsed: Parsed) -> TimeModel:
+    return analyse_time(parsed)
+
+
+def _first(parsed: Parsed) -> SourceLocation:
+    for s in parsed.statements:
+        if s.kind != "program":
+            return s.location
+    return SourceLocation(parsed.files[0] if parsed.files else "<encoding>")
