@@ -296,6 +296,8 @@ class _Writer:
         return "".join(out)
 
     def _rewrite(self, i: int, s: Statement) -> str | None:
+        if s.role == "action" and s.extra and s.rule is not None:
+            return self._split_choice(s)
         if s.role == "action" and self.only:
             return f"% (macros only: the choice rule of {', '.join(s.actions)} is not used)"
         if s.role == "frame" and i in self.frame_extra and s.rule is not None:
@@ -305,6 +307,23 @@ class _Writer:
             extended = self._extend_concurrency(s.rule)
             return None if extended is None else self._text(extended)
         return None
+
+    def _split_choice(self, s: Statement) -> str | None:
+        """A choice over several actions, written as the parser reads it (one choice rule
+        per action, a constraint for the bounds) with the macros counted too."""
+        assert s.rule is not None
+        rules = [s.rule, *s.extra]
+        choices = [r for r in rules if isinstance(r.head, Choice)]
+        bounds = [r for r in rules if r.head is None]
+        extended = [self._extend_concurrency(r) or r for r in bounds]
+        if not self.only and extended == bounds:
+            return None  # no macro is made of these actions: the statement stays as written
+        lines = [f"% (the choice of {', '.join(s.actions)}, one rule per action)"]
+        for r in choices:
+            text = self._text(r)
+            lines.append(f"% (macros only) {text}" if self.only else text)
+        lines.extend(self._text(r) for r in extended)
+        return "\n".join(lines)
 
     def _extend_concurrency(self, rule: Rule) -> Rule | None:
         """An aggregate that lists actions lists the macros made of them too."""

@@ -615,6 +615,7 @@ class Role(StrEnum):
     SHOW = "show"
     EXTERNAL = "external"
     DEFINED = "defined"
+    UNUSED = "unused"  # derives a predicate that nothing reads: no part of any action
     OTHER = "other"  # anything else clingo reads (#minimize, #heuristic, ...): kept as written
 
 
@@ -631,6 +632,9 @@ class Statement:
     # the statement in the internal form (``text`` is as written); empty for a statement that
     # is not part of the internal program (#minimize, #heuristic, #show: they pass through)
     internal: str | None = None
+    # further rules the statement stands for (a choice over several actions is read as one
+    # choice rule per action and a constraint for its bounds)
+    extra: tuple[Rule, ...] = ()
 
     @property
     def internal_text(self) -> str:

@@ -502,14 +502,18 @@ def _param_offset(t: Term, param: str | None) -> int | None:
 
 
 def _find_actions(tm: TimeModel, rules: list[tuple[int, SourceStatement]], extra: set[Key]) -> None:
-    for _, s in rules:
+    for idx, s in rules:
         rule = s.rule
         assert rule is not None
         if isinstance(rule.head, Choice):
             for e in rule.head.elements:
                 k = key(e.lit.atom)
-                if k in tm.positions and k not in tm.actions:
-                    tm.actions[k] = s.location
+                if k not in tm.positions or k in tm.actions:
+                    continue
+                ref = offset_in(e.lit.atom.args[tm.positions[k]], tm.rule_var.get(idx), tm)
+                if ref is not None and ref.offset is None:
+                    continue  # a choice at a fixed time: the initial state, not an action
+                tm.actions[k] = s.location
     for k in extra:
         if k in tm.positions:
             tm.actions.setdefault(k, SourceLocation("<directive>"))

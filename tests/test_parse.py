@@ -31,7 +31,7 @@ from macrogen.describe import action_json, domain_json
 from macrogen.errors import ClassificationError, EncodingSyntaxError, MacrogenError
 from macrogen.graph import dependency_graph, to_dot
 from macrogen.incremental import to_multishot
-from macrogen.model import Domain
+from macrogen.model import Domain, Role
 from macrogen.parse import load_domain, read_domain_text
 from macrogen.timing import analyse
 
@@ -753,8 +753,39 @@ def test_without_the_fluent_directive_the_missing_frame_is_an_error() -> None:
         read_domain_text(
             HEAD + "{ a(X,T) } :- p(X), time(T), T < timemax.\n"
             "flash(X,T+1) :- a(X,T).\n"
-            "f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T).\n"
+            "f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T), not flash(X,T).\n"
         )
+
+
+def test_a_predicate_derived_from_an_action_and_never_read_is_unused() -> None:
+    """The study's `has_angle(L1,A1,T+1) :- changeAngle(..)`: a misspelt effect that nothing
+    reads changes nothing; it is kept as written and belongs to no action."""
+    domain = read_domain_text(
+        HEAD + "{ a(X,T) } :- p(X), time(T), T < timemax.\n"
+        "flash(X,T+1) :- a(X,T).\n"
+        "f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T).\n",
+        "unused.lp",
+    )
+    (a,) = domain.actions
+    assert not a.add and [str(d.atom) for d in a.delete] == ["f(X)"]
+    roles = {s.text: s.role for s in domain.statements}
+    assert roles["flash(X,T+1) :- a(X,T)."] == Role.UNUSED
+
+
+def test_a_choice_over_several_actions_is_one_choice_each_and_a_bound() -> None:
+    domain = read_domain_text(
+        HEAD + "{ a(X,T) : p(X); b(X,T) : p(X), f(X,T) } 1 :- time(T), T < timemax.\n"
+        "f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T), not b(X,T).\n",
+        "split.lp",
+    )
+    a, b = domain.actions
+    assert (a.name, b.name) == ("a", "b")
+    assert [str(p) for p in b.pre] == ["f(X)"] and not a.pre
+    (choice,) = [s for s in domain.statements if s.role == Role.ACTION]
+    assert choice.actions == ("a", "b")
+    assert [str(r) for r in choice.extra][-1] == (
+        ":- #count{ a(X) : a(X,T), p(X); b(X) : b(X,T), p(X), f(X,T) } > 1, time(T), T < timemax."
+    )
 
 
 def test_pooled_initial_state_and_goal() -> None:
@@ -816,7 +847,7 @@ BAD = [
     pytest.param(
         "{ a(X,T) } :- p(X), time(T), T < timemax.\n"
         "g(X,T+1) :- a(X,T).\n"
-        "f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T).\n",
+        "f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T), not g(X,T).\n",
         ClassificationError,
         "bad.lp:4:1: g/2 is derived at T+1 from a but has no frame rule",
         id="fluent-without-frame",
@@ -835,13 +866,6 @@ BAD = [
         ClassificationError,
         "bad.lp:5:1: the frame of f waits on g(X,T), which is derived from the state",
         id="frame-waits-on-state",
-    ),
-    pytest.param(
-        "{ a(X,T); b(X,T) } :- p(X), time(T), T < timemax.\n"
-        "f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T), not b(X,T).\n",
-        ClassificationError,
-        "bad.lp:3:1: the choice rule of a chooses several atoms (a(X,T); b(X,T))",
-        id="several-actions-in-one-choice",
     ),
     pytest.param(
         "{ a(X,T) } :- p(X), time(T), T < timemax, f(X,T-1).\n"
@@ -939,7 +963,10 @@ def test_syntax_error_location_is_clingos(tmp_path: Path) -> None:
 
 
 def test_bad_input_through_the_installed_command(tmp_path: Path) -> None:
-    path = _bad_file(tmp_path, "{ a(X,T) } :- p(X), time(T), T < timemax.\ng(X,T+1) :- a(X,T).\n")
+    path = _bad_file(
+        tmp_path,
+        "{ a(X,T) } :- p(X), time(T), T < timemax.\ng(X,T+1) :- a(X,T).\n:- g(X,T), p(X).\n",
+    )
     done = subprocess.run(
         [sys.executable, "-m", "macrogen", "parse", str(path), "--json"],
         capture_output=True,

@@ -42,6 +42,7 @@ from macrogen.parse.frames import find_frames
 from macrogen.parse.reading import TIME, Reading
 from macrogen.parse.roles import classify_rest
 from macrogen.parse.rules import collect_rules, head_text
+from macrogen.parse.unfold import unfold_effects
 from macrogen.timing import ACTION, Key, TimeModel, analyse
 from macrogen.walk import atoms_of
 
@@ -76,6 +77,7 @@ def read_domain(
     _check_time_found(rd)
     collect_rules(rd)
     _check_actions_found(rd)
+    unfold_effects(rd)
     frames = find_frames(rd)
     rd.fluents = {f.fluent for f in frames} | rd.declared["fluent"]
     _check_time_argument_last(rd)
@@ -157,6 +159,7 @@ def _domain(rd: Reading, actions: list[ActionSchema], convention: Convention) ->
         if s.location.file not in rd.files:
             continue
         r = rd.rule_at(i)
+        extra = tuple(x.rule for x in rd.rules if x.index == i)[1:]
         statements.append(
             Statement(
                 rd.roles.get(i, Role.OTHER),
@@ -166,6 +169,7 @@ def _domain(rd: Reading, actions: list[ActionSchema], convention: Convention) ->
                 rd.owner.get(i, ()),
                 rd.fluent_of.get(i),
                 s.internal_text,
+                extra,
             )
         )
     return Domain(

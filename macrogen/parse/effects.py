@@ -13,7 +13,9 @@ from dataclasses import dataclass, field, replace
 
 from macrogen.errors import ClassificationError
 from macrogen.model import (
+    NOT,
     POS,
+    WILD,
     ActionSchema,
     Atom,
     BodyLit,
@@ -23,7 +25,9 @@ from macrogen.model import (
     LocalConstraint,
     Role,
     Rule,
+    Var,
     Via,
+    term_vars,
 )
 from macrogen.parse.binding import bind, condition
 from macrogen.parse.deletes import frame_deletes, quantified
@@ -35,6 +39,8 @@ from macrogen.walk import cmp_free, dedup
 
 @dataclass
 class _Found:
+    pre: list[Atom] = field(default_factory=list)
+    pre_neg: list[Atom] = field(default_factory=list)
     add: list[Effect] = field(default_factory=list)
     delete: list[Effect] = field(default_factory=list)
     conditional: list[Effect] = field(default_factory=list)
@@ -69,6 +75,8 @@ def with_effects(rd: Reading, schema: ActionSchema, k: Key, frames: list[Frame])
     constraints, registry = _attach_helpers(rd, found.constraints, found.registry)
     return replace(
         schema,
+        pre=tuple(dedup((*schema.pre, *found.pre))),
+        pre_neg=tuple(dedup((*schema.pre_neg, *found.pre_neg))),
         add=tuple(found.add),
         delete=tuple(dedup(found.delete)),
         conditional=tuple(found.conditional),
@@ -84,14 +92,28 @@ def _read_rule(
     body = [b for b in rule.body if not (isinstance(b, Lit) and b.sign == POS and key(b.atom) == k)]
     head = rule.head
     if head is None:
-        rd.set_role(r, Role.LOCAL, k[0])
         cond = tuple(eqs) + tuple(condition(rd, body, r))
+        pre = _as_precondition(rd, schema, cond)
+        if pre is not None:
+            rd.set_role(r, Role.PRECONDITION, k[0])
+            (found.pre if pre.sign == NOT else found.pre_neg).append(pre.atom)
+            return
+        rd.set_role(r, Role.LOCAL, k[0])
         found.constraints.append(LocalConstraint(cond, (), r.location))
         return
     if not isinstance(head, Atom):
         raise ClassificationError("an effect must have a single atom as head", r.location)
     hk = key(head)
     off = rd.offset(head)
+    if (
+        hk not in rd.fluents
+        and not head.neg
+        and off == 1
+        and rd.tm.levels.get(hk) != ACTION
+        and not rd.is_read(hk)
+    ):
+        rd.set_role(r, Role.UNUSED, k[0])  # the study's has_angle: derived, never read
+        return
     if hk in rd.fluents or (head.neg and rd.is_timed(head) and off == 1):
         _effect(rd, schema, k, r, head, body, eqs, found)
         return
@@ -156,6 +178,29 @@ def _effect(
         return
     (found.conditional if reads_state else found.add).append(Effect(atom, cond, r.location))
     rd.set_role(r, Role.EFFECT, k[0], fluent=hk)
+
+
+def _as_precondition(rd: Reading, schema: ActionSchema, cond: tuple[BodyLit, ...]) -> Lit | None:
+    """A constraint ``:- a(X,T), not f(X,T).`` is the precondition ``f(X)`` of ``a``;
+    ``:- a(X,T), f(Y,X,T).`` the negative precondition ``f(_,X)`` (no ``Y`` at all)."""
+    if len(cond) != 1 or not isinstance(cond[0], Lit):
+        return None
+    lit = cond[0]
+    if lit.sign not in (POS, NOT) or (key(lit.atom) not in _fluent_keys(rd)):
+        return None
+    params = set(schema.params)
+    own = [v for v in lit.atom.vars() if v not in params]
+    if lit.sign == NOT:
+        return lit if not own else None
+    args = tuple(WILD if isinstance(a, Var) and a.name in own else a for a in lit.atom.args)
+    if any(v not in params for a in args for v in term_vars(a)):
+        return None  # a local variable inside a term: keep the constraint
+    return Lit(lit.atom.with_args(args), POS)
+
+
+def _fluent_keys(rd: Reading) -> set[Key]:
+    """Fluents as written in schema literals (without the time argument)."""
+    return {(n, a - 1) for n, a in rd.fluents}
 
 
 def _attach_helpers(

@@ -62,6 +62,7 @@ class Reading:
     owner: dict[int, tuple[str, ...]] = field(default_factory=dict)
     fluent_of: dict[int, Signature] = field(default_factory=dict)
     fluents: set[Key] = field(default_factory=set)
+    _read: set[Key] | None = None
 
     # -- places ---------------------------------------------------------------------------------
 
@@ -78,6 +79,9 @@ class Reading:
         return None
 
     def set_role(self, r: Rul, role: Role, *owners: str, fluent: Key | None = None) -> None:
+        """``r``'s statement has ``role`` for ``owners`` (a split choice: for each)."""
+        if self.roles.get(r.index) == role and owners:
+            owners = tuple(dict.fromkeys((*self.owner.get(r.index, ()), *owners)))
         self.roles[r.index] = role
         if owners:
             self.owner[r.index] = owners
@@ -173,6 +177,18 @@ class Reading:
     def reads_state(self, b: BodyLit) -> bool:
         """``b`` (still with its time argument) reads fluents or auxiliaries of the step."""
         return not self.is_scaffolding(b) and self.literal_kind(b) != "static"
+
+    def is_read(self, k: Key) -> bool:
+        """Some rule reads ``k`` (in its body), or a statement macrogen does not read may."""
+        if self._read is None:
+            found: set[Key] = set()
+            for r in self.rules:
+                found.update(key(a) for a, in_head in atoms_of(r.rule) if not in_head)
+            for s in self.parsed.statements:
+                if s.kind not in ("show", "minimize", "heuristic", "project") and s.rule is None:
+                    found.update(s.predicates)
+            self._read = found
+        return k in self._read
 
     def action_lits(self, rule: Rule) -> list[Lit]:
         """The positive action atoms of ``rule``'s body."""

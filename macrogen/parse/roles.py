@@ -42,10 +42,12 @@ def _role(rd: Reading, rule: Rule, timed: bool, location: SourceLocation) -> Rol
     head = rule.head
     if head is None:
         if rd.horizon_only(rule):
-            return Role.GOAL
+            return Role.INITIAL if _at_start(rd, rule) else Role.GOAL
         if lists_actions(rd, rule):
             return Role.CONCURRENCY
         return Role.CONSTRAINT
+    if isinstance(head, Choice) and _at_start(rd, rule):
+        return Role.INITIAL  # the initial state chosen, constraints to pick it
     if isinstance(head, Choice):
         raise ClassificationError(
             f"cannot find the time step of the action {head_text(rule)}: this choice "
@@ -76,6 +78,12 @@ def _role(rd: Reading, rule: Rule, timed: bool, location: SourceLocation) -> Rol
     raise ClassificationError(
         f"cannot classify this rule: {head} is neither at T nor at T+1", location
     )
+
+
+def _at_start(rd: Reading, rule: Rule) -> bool:
+    """Every time-indexed atom of ``rule`` is at time 0."""
+    refs = [rd.ref(a) for a, _ in atoms_of(rule) if rd.is_timed(a)]
+    return bool(refs) and all(r is not None and r.absolute == 0 for r in refs)
 
 
 def lists_actions(rd: Reading, rule: Rule) -> bool:

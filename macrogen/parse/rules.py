@@ -10,10 +10,13 @@ from __future__ import annotations
 
 from macrogen.errors import ClassificationError
 from macrogen.model import (
+    Agg,
+    AggElem,
     BinOp,
     BodyLit,
     Choice,
     Cmp,
+    Fn,
     Interval,
     Num,
     Role,
@@ -82,7 +85,41 @@ def collect_rules(rd: Reading) -> None:
             rule = rename_rule(rule, {tvar: TIME, **_clashes(rule, tvar)})
         if tvar is not None:
             rule = earliest_at_t(rd, rule)
-        rd.rules.append(Rul(i, rule, s.location, timed_rule))
+        for part in split_choice(rd, rule):
+            rd.rules.append(Rul(i, part, s.location, timed_rule))
+
+
+def split_choice(rd: Reading, rule: Rule) -> list[Rule]:
+    """A choice over several actions as one choice rule per action and a constraint for the
+    bounds: ``{ a(X,T) : p(X); b(X,T) : q(X) } 1 :- B.`` stands for ``{ a(X,T) : p(X) } :-
+    B.``, ``{ b(X,T) : q(X) } :- B.`` and ``:- #count{ a(X) : a(X,T), p(X); b(X) : b(X,T),
+    q(X) } > 1, B.`` (the same answer sets)."""
+    head = rule.head
+    if not isinstance(head, Choice) or len(head.elements) < 2:
+        return [rule]
+    if sum(1 for e in head.elements if rd.is_action(e.lit.atom)) < 2:
+        return [rule]
+    out = [Rule(Choice((e,)), rule.body, rule.location) for e in head.elements]
+    elements = tuple(
+        AggElem(
+            (Fn(e.lit.atom.pred, tuple(rd.untime(e.lit.atom).args)),),
+            (e.lit, *e.condition),
+        )
+        for e in head.elements
+    )
+    if head.upper is not None:
+        out.append(
+            Rule(
+                None, (Agg("#count", elements, None, (">", head.upper)), *rule.body), rule.location
+            )
+        )
+    if head.lower is not None:
+        out.append(
+            Rule(
+                None, (Agg("#count", elements, None, ("<", head.lower)), *rule.body), rule.location
+            )
+        )
+    return out
 
 
 def earliest_at_t(rd: Reading, rule: Rule) -> Rule:
