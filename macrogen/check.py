@@ -42,7 +42,7 @@ from typing import Any
 import clingo
 import clingo.ast as A
 
-from macrogen.asp import SourceStatement, parse_program
+from macrogen.asp import PASSING_KINDS, SourceStatement, parse_program
 from macrogen.errors import InputError, SourceLocation, SpecError
 from macrogen.model import ActionSchema, Atom, Domain, Num, Str, Sym, Term, Var, term_vars
 from macrogen.plan import Program, load_program
@@ -368,9 +368,11 @@ def _read_encoding(files: Sequence[str], instance: str, fluents: set[tuple[str, 
     for i, s in enumerate(program.parsed.statements):
         if s.location.file not in files or s.kind == "program":
             continue
-        if s.kind == "show":
+        if s.kind in PASSING_KINDS or s.kind == "dropped":
+            continue  # #show, #minimize, #heuristic: they pass, the checker needs no choice
+        text = s.internal_text.rstrip()
+        if not text:
             continue
-        text = s.text.rstrip()
         role = _role(s, i, program, fluents)
         {"goal": goal, "initial": initial}.get(role, core).append(text)
     return _Encoding(

@@ -74,7 +74,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         # An error with a location prints as `file:line:col: message`, as compilers do.
         prefix = "" if err.location is not None else f"macrogen {args.command}: "
         print(f"{prefix}{err}", file=sys.stderr)
-        return 2
+        return int(getattr(err, "exit_status", 2))
     except KeyboardInterrupt:
         print(f"macrogen {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -14,6 +14,7 @@ __all__ = [
     "EncodingSyntaxError",
     "InputError",
     "MacrogenError",
+    "PlanError",
     "SourceLocation",
     "SpecError",
 ]
@@ -65,3 +66,10 @@ class SpecError(MacrogenError):
 
 class CompositionError(MacrogenError):
     """A macro that cannot be composed (for example, one that can never apply)."""
+
+
+class PlanError(MacrogenError):
+    """A plan the solver found that does not replay on the encoding as written: a defect of
+    macrogen's reading of the encoding, never reported as a plan."""
+
+    exit_status = 4

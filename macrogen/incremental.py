@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from macrogen.asp import Parsed, SourceStatement
+from macrogen.asp import PASSING_KINDS, Parsed, SourceStatement
 from macrogen.errors import ClassificationError, SourceLocation
 from macrogen.model import (
     POS,
@@ -42,7 +42,7 @@ from macrogen.model import (
     plus,
     simplify,
 )
-from macrogen.timing import ACTION, TimeModel, atoms_of, key, offset_in
+from macrogen.timing import ACTION, TimeModel, atoms_of, interval_var, key, offset_in
 
 __all__ = ["MultiShot", "to_multishot"]
 
@@ -88,9 +88,17 @@ class MultiShot:
         return "\n".join(lines) + "\n", origins
 
 
-def to_multishot(parsed: Parsed, tm: TimeModel, files: Sequence[str] | None = None) -> MultiShot:
+def to_multishot(
+    parsed: Parsed,
+    tm: TimeModel,
+    files: Sequence[str] | None = None,
+    *,
+    passing: bool = True,
+) -> MultiShot:
     """The multi-shot form of the statements of ``parsed`` that come from ``files``
-    (all of them when ``files`` is None); ``tm`` is the time model of the whole program."""
+    (all of them when ``files`` is None); ``tm`` is the time model of the whole program.
+    ``passing``: keep the statements that only show or choose among answer sets (#show,
+    #minimize, #heuristic) in the base part; the planner leaves them out."""
     if tm.multishot:
         raise ClassificationError("the program is already in multi-shot form")
     base: list[Line] = []
@@ -108,8 +116,11 @@ def to_multishot(parsed: Parsed, tm: TimeModel, files: Sequence[str] | None = No
                     stm.location,
                 )
             continue
+        if stm.kind == "dropped" or (stm.kind in PASSING_KINDS and not passing):
+            continue
         if stm.kind != "rule":
-            base.append((stm.text.strip(), stm.location))
+            if stm.internal_text.strip():
+                base.append((stm.internal_text.strip(), stm.location))
             continue
         if stm.raw or stm.rule is None:
             if _mentions(stm, tm):
@@ -117,7 +128,7 @@ def to_multishot(parsed: Parsed, tm: TimeModel, files: Sequence[str] | None = No
                     "cannot derive the multi-shot form of a rule macrogen does not read",
                     stm.location,
                 )
-            base.append((stm.text.strip(), stm.location))
+            base.append((stm.internal_text.strip(), stm.location))
             continue
         placed = place_rule(stm.rule, tm.rule_var.get(idx), tm, stm)
         for part, rule in placed:
@@ -147,6 +158,12 @@ def place_rule(
         if ref is None:
             raise ClassificationError(
                 f"cannot read the time argument of {atom} in this rule", stm.location
+            )
+        if ref.horizon and ref.horizon_offset:
+            raise ClassificationError(
+                f"{atom} is read {ref.horizon_offset:+d} steps from the horizon: cannot "
+                "place it in a multi-shot program",
+                stm.location,
             )
         if ref.horizon:
             at_horizon = True
@@ -258,6 +275,20 @@ def _is_bound(c: Cmp, tvar: str, horizon: str | None) -> bool | None:
     return None
 
 
+def _interval_bound(c: Cmp, tvar: str, horizon: str) -> bool | None:
+    """For ``T = 0..H-1``: True (like ``T < H``); ``T = 0..H``: False (like ``T <= H``);
+    None for anything else."""
+    iv = interval_var(c)
+    if iv is None or iv[0] != tvar or iv[1].lo != Num(0):
+        return None
+    hi = simplify(iv[1].hi)
+    if hi == Sym(horizon):
+        return False
+    if hi == simplify(plus(Sym(horizon), -1)):
+        return True
+    return None
+
+
 def _plain_var(t: Term, tvar: str) -> bool:
     return isinstance(t, Var) and t.name == tvar
 
@@ -273,6 +304,11 @@ def _strip_time_guards(
     for b in rule.body:
         if isinstance(b, Lit) and b.atom.pred == tm.time_pred and len(b.atom.args) == 1:
             if b.sign == POS and isinstance(b.atom.args[0], Var) and b.atom.args[0].name == tvar:
+                continue
+        if isinstance(b, Cmp) and tvar is not None and tm.horizon is not None:
+            span = _interval_bound(b, tvar, tm.horizon)
+            if span is not None:
+                bounded = bounded or span
                 continue
         if isinstance(b, Cmp) and tvar is not None:
             bound = _is_bound(b, tvar, tm.horizon)

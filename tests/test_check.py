@@ -403,10 +403,6 @@ def test_cli_bad_input_is_one_line_with_status_2(
             "the step 'move_link' of macro 'linkToCentralTake' is not an action of the base",
         ),
         ([SAES, GRASP, "--instances", SMALL[0]], "no %@macro directive or --spec"),
-        (
-            [SAES, str(ROOT / "encodings/generated/maes.incremental.lp"), "--instances", SMALL[0]],
-            "check reads one-shot encodings",
-        ),
         ([SAES, MAES, "--instances", SMALL[0], "--depth", "-1"], "--depth must not be negative"),
     ]
     for argv, message in cases:

@@ -64,7 +64,7 @@ went(L,D,t) :- went(L,D,t-1), not release_links(L,_,_,_,_,t-1), not release_link
 :- changeAngle(L1,L2,J,A1,A2,G1,G2,t-1), step_dir(A1,A2,D), went(L1,-D,t-1).
 occ(t-1) :- action(t-1,_).
 :- occ(t-1), t-1 > 0, not occ(t-2).
-{ linkToCentralTake(L,J,G,L2,G2,t-1) } :- connected(J,L), gripper(G), L = J, least_gripper(G), connected(J,L2), L != L2, gripper(G2), G != G2, L <= L2, G <= G2, free(G,t-1), free(G2,t-1), not in_hand(L,t-1), not in_centre(J,t-1), not in_hand(L2,t-1).
+{ linkToCentralTake(L,J,G,L2,G2,t-1) } :- connected(J,L), gripper(G), L = J, least_gripper(G), connected(J,L2), L != L2, gripper(G2), G != G2, L <= L2, G <= G2, free(G,t-1), free(G2,t-1), not in_hand(L,t-1), not in_centre(J,t-1), not passed(J,t-1), not in_hand(L2,t-1).
 in_centre(J,t) :- linkToCentralTake(L,J,G,L2,G2,t-1).
 passed(J2_s1,t) :- linkToCentralTake(L,J,G,L2,G2,t-1), joint(J2_s1), J2_s1 <= J.
 grasped(G,L,t) :- linkToCentralTake(L,J,G,L2,G2,t-1).
@@ -72,7 +72,6 @@ grasped(G2,L2,t) :- linkToCentralTake(L,J,G,L2,G2,t-1).
 in_hand(L,t) :- linkToCentralTake(L,J,G,L2,G2,t-1).
 in_hand(L2,t) :- linkToCentralTake(L,J,G,L2,G2,t-1).
 action(t-1,linkToCentralTake(L,J,G,L2,G2)) :- linkToCentralTake(L,J,G,L2,G2,t-1).
-:- linkToCentralTake(L,J,G,L2,G2,t-1), passed(J,t-1).
 { changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1) } :- connected(J,L1), connected(J,L2), L1 != L2, gripper(G1), gripper(G2), G1 != G2, next_angle(A1,A2), L1 <= L2, in_centre(J,t-1), grasped(G1,L1,t-1), grasped(G2,L2,t-1), hasAngle(L1,A2,t-1).
 hasAngle(L1,A1,t) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1).
 free(G1,t) :- changeAngle_release(L1,L2,J,A1,A2,G1,G2,t-1).

@@ -141,11 +141,11 @@ occ(T) :- action(T,_).
 % binding   take_links_to_move: L1=L (shares not in_hand(L) with move_link_to_central), L2=L2 (fresh), J=J (move_link_to_central adds in_centre(J)), G1=G (shares free(G) with move_link_to_central), G2=G2 (fresh)
 % static    connected(J,L); gripper(G); L = J; least_gripper(G); connected(J,L2); L != L2; gripper(G2); G != G2; L <= L2; G <= G2
 % pre       free(G); free(G2)
-% pre not   in_hand(L); in_centre(J); in_hand(L2)
+% pre not   in_hand(L); in_centre(J); passed(J); in_hand(L2)
 % add       in_centre(J); passed(J2_s1) : joint(J2_s1), J2_s1 <= J; grasped(G,L); grasped(G2,L2); in_hand(L); in_hand(L2)
 % del       in_centre(_); free(G); free(G2)
 %@macro linkToCentralTake(L,J,G,L2,G2) = move_link_to_central(L,J,G) ; take_links_to_move(L,L2,J,G,G2).
-{ linkToCentralTake(L,J,G,L2,G2,T) } :- connected(J,L), gripper(G), L = J, least_gripper(G), connected(J,L2), L != L2, gripper(G2), G != G2, L <= L2, G <= G2, time(T), T < timemax, free(G,T), free(G2,T), not in_hand(L,T), not in_centre(J,T), not in_hand(L2,T).
+{ linkToCentralTake(L,J,G,L2,G2,T) } :- connected(J,L), gripper(G), L = J, least_gripper(G), connected(J,L2), L != L2, gripper(G2), G != G2, L <= L2, G <= G2, time(T), T < timemax, free(G,T), free(G2,T), not in_hand(L,T), not in_centre(J,T), not passed(J,T), not in_hand(L2,T).
 in_centre(J,T+1) :- linkToCentralTake(L,J,G,L2,G2,T).
 passed(J2_s1,T+1) :- linkToCentralTake(L,J,G,L2,G2,T), joint(J2_s1), J2_s1 <= J.
 grasped(G,L,T+1) :- linkToCentralTake(L,J,G,L2,G2,T).
@@ -153,7 +153,6 @@ grasped(G2,L2,T+1) :- linkToCentralTake(L,J,G,L2,G2,T).
 in_hand(L,T+1) :- linkToCentralTake(L,J,G,L2,G2,T).
 in_hand(L2,T+1) :- linkToCentralTake(L,J,G,L2,G2,T).
 action(T,linkToCentralTake(L,J,G,L2,G2)) :- linkToCentralTake(L,J,G,L2,G2,T).
-:- linkToCentralTake(L,J,G,L2,G2,T), passed(J,T).
 #show linkToCentralTake/6.
 
 % ---- macro changeAngle_release ------------------------------------------------

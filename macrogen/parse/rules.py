@@ -129,7 +129,7 @@ def earliest_at_t(rd: Reading, rule: Rule) -> Rule:
     offsets = [
         off for a, _ in atoms_of(rule) if rd.is_timed(a) and (off := rd.offset(a)) is not None
     ]
-    if not offsets or min(offsets) >= 0:
+    if not offsets or min(offsets) == 0:
         return rule
     shifted = plus(Var(TIME), -min(offsets))
     moved = map_rule(rule, lambda t: simplify(subst_term(t, {TIME: shifted})))

@@ -58,8 +58,8 @@ class Convention:
     action_shift: int = 0
     # effects that were written at the action's own step, moved to the next one
     same_step: tuple[str, ...] = ()
-    # the horizon constant macrogen gave to time steps written as facts (none of the user's)
-    introduced_horizon: str | None = None
+    # the time steps written as facts, and the horizon constant macrogen gave them
+    time_facts: horizon.TimeFacts | None = None
     # the predicates moved by ``action_shift`` (internal keys)
     shifted: tuple[tuple[str, int], ...] = ()
     # the user's actions take the time step first (macros are written so too)
@@ -113,8 +113,8 @@ def normalize(
         if moved:
             parsed = timearg.to_last(parsed, moved)
             tm = find(parsed)
-    parsed, introduced = horizon.constant_for_facts(parsed, tm)
-    if introduced:
+    parsed, facts = horizon.constant_for_facts(parsed, tm)
+    if facts is not None:
         tm = find(parsed)
     offset = horizon.goal_offset(parsed, tm) if "horizon" in allowed else 0
     if offset and tm.horizon is not None:
@@ -137,7 +137,7 @@ def normalize(
         horizon_offset=offset,
         action_shift=action_shift,
         same_step=tuple(str(parsed.statements[i].location) for i in same),
-        introduced_horizon=introduced,
+        time_facts=facts,
         shifted=shifted,
         actions_time_first=bool(tm.actions) and all((n, a, 0) in moved for n, a in tm.actions),
     )

@@ -14,7 +14,7 @@ A program without a horizon constant whose time steps are facts (``step(0..12).`
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 from macrogen.asp import Parsed, SourceStatement
 from macrogen.errors import ClassificationError
@@ -70,7 +70,18 @@ def shifted(parsed: Parsed, horizon: str, offset: int) -> Parsed:
     return out
 
 
-def constant_for_facts(parsed: Parsed, tm: TimeModel) -> tuple[Parsed, str | None]:
+@dataclass(frozen=True)
+class TimeFacts:
+    """Time steps written as facts ``pred(lo..hi)``: the constant macrogen gave them, and
+    where the facts stood (the first of them holds ``pred(lo..H)`` in the internal form)."""
+
+    horizon: str
+    pred: str
+    lo: int
+    locations: tuple[str, ...]
+
+
+def constant_for_facts(parsed: Parsed, tm: TimeModel) -> tuple[Parsed, TimeFacts | None]:
     """Time steps given as facts and no constant: the facts as ``p(lo..H)``, ``#const H``."""
     if tm.horizon is not None or tm.time_pred is None:
         return parsed, None
@@ -127,7 +138,7 @@ def constant_for_facts(parsed: Parsed, tm: TimeModel) -> tuple[Parsed, str | Non
             out.statements.append(s)
         else:
             out.statements.append(replace(s, kind="dropped", rule=None, internal=""))
-    return out, horizon
+    return out, TimeFacts(horizon, tm.time_pred, lo, tuple(str(s.location) for _, s in facts))
 
 
 def _numbers(t: Term, s: SourceStatement) -> set[int]:

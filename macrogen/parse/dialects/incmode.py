@@ -5,7 +5,7 @@ and ``check(t)``, and solves with the external ``query(t)`` true for the current
 (the ``<incmode>`` library declares it). So the one-shot program of horizon ``H`` is::
 
     base rules                                  as written
-    step(t) rules       r[t := T]  with  T = 1..H in the body
+    step(t) rules       r[t := T+1]  with  T = 0..H-1 in the body
     check(t) rules      r[t := H]  without query(t)   (query(t) holds only at the horizon)
     check(t) rules without query(t)   r[t := T]  with  T = 0..H   (they accumulate)
 
@@ -22,6 +22,7 @@ from macrogen.asp import PASSING_KINDS, Parsed, SourceStatement
 from macrogen.errors import ClassificationError, SourceLocation
 from macrogen.model import (
     POS,
+    BinOp,
     Cmp,
     Interval,
     Lit,
@@ -33,6 +34,7 @@ from macrogen.model import (
     Var,
     map_rule,
     map_terms,
+    simplify,
 )
 from macrogen.walk import fresh_name, rule_vars
 
@@ -178,9 +180,12 @@ def _one_shot(s: SourceStatement, part: str, param: str | None, horizon: str) ->
             raise ClassificationError(
                 f"query({param}) belongs to the check part, not to step({param})", s.location
             )
+        # step(t) for t = 1..H is T+1 for T = 0..H-1: the step's earlier state is T, as in
+        # the internal form
         var = fresh_name("T", rule_vars(rule), plain=True)
-        new = _subst(rule, param, Var(var))
-        body = (*new.body, Cmp("=", Var(var), Interval(Num(1), Sym(horizon))))
+        new = map_rule(_subst(rule, param, BinOp("+", Var(var), Num(1))), simplify)
+        last = BinOp("-", Sym(horizon), Num(1))
+        body = (*new.body, Cmp("=", Var(var), Interval(Num(0), last)))
         return _moved(s, Rule(new.head, body, rule.location))
     # check(t): with query(t), only at the horizon; without, at every step so far
     if _reads_query(rule, param):

@@ -1,0 +1,198 @@
+"""Sequential planning with clingo: the least horizon with a plan, and the plan.
+
+In: an encoding (any dialect :mod:`macrogen.parse.dialects` reads) and instance files. Out:
+a :class:`Plan` (solved, no plan up to the bound, or time out), every solved plan replayed on
+the encoding as written (:mod:`.replay`): a plan that does not replay is a
+:class:`~macrogen.errors.PlanError`, never a result.
+
+Two modes (:mod:`.engines`). ``restart`` is the published procedure: for h = 0, 1, 2, ...
+solve the one-shot program with the horizon set to h, from scratch each time. ``incremental``
+keeps one clingo ``Control`` and grounds one more step per horizon, the goal switched on by
+the external ``query(h)``. Both solve macrogen's internal form of the encoding.
+
+A plan found at horizon h is optimal when every smaller horizon from the start was refuted,
+and the start horizon is 0 or an admissible lower bound (``start_horizon="auto"`` asks the
+domain modules for one); its length counts the steps that hold an action, so an encoding
+whose first step is idle by design (``T > 0``) gets the number of its actions.
+``satisficing`` returns the first plan of a growing horizon schedule instead (:mod:`.search`),
+idle steps dropped. A multi-shot program's ``imax`` bounds the horizon and ``imin`` starts it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from macrogen.asp.solving import Deadline, Expired, clingo_error
+from macrogen.errors import InputError
+from macrogen.memory import peak_rss_kib
+from macrogen.plan.engines import Incremental, Restart
+from macrogen.plan.program import Program, load_program
+from macrogen.plan.reading import compress, read_plan
+from macrogen.plan.replay import replay, replay_expansion
+from macrogen.plan.result import EXIT_STATUS, Plan, PlanStatus, PlanStep, Value
+from macrogen.plan.search import Found, optimal, satisficing
+
+__all__ = [
+    "EXIT_STATUS",
+    "MODES",
+    "Plan",
+    "PlanStatus",
+    "PlanStep",
+    "Program",
+    "Value",
+    "clingo_error",
+    "load_program",
+    "plan",
+]
+
+MODES = ("incremental", "restart")
+DEFAULT_BOUND = 256
+
+
+def plan(
+    encoding: str | Path | Sequence[str | Path],
+    instance: str | Path | Sequence[str | Path],
+    *,
+    mode: str = "incremental",
+    timeout: float | None = None,
+    max_horizon: int | None = None,
+    start_horizon: int | str = 0,
+    satisficing: bool = False,
+    threads: int = 1,
+    configuration: str | None = None,
+    constants: dict[str, str] | None = None,
+    program: Program | None = None,
+    dialects: Sequence[str] | None = None,
+) -> Plan:
+    """Plan with ``encoding`` (one file or several) on ``instance`` (one or several files)."""
+    if mode not in MODES:
+        raise InputError(f"unknown mode '{mode}' (expected one of {', '.join(MODES)})")
+    if threads < 1:
+        raise InputError("threads must be at least 1")
+    if timeout is not None and not timeout > 0:
+        raise InputError(f"the timeout must be positive, not {timeout:g}")
+    deadline = Deadline(timeout)
+    prog = program or load_program(encoding, instance, dialects)
+    lower = _lower_bound(prog)  # reported whatever the start: how far a plan may be off
+    start, bound = _horizons(prog, start_horizon, max_horizon, lower)
+    options = _options(prog, threads, configuration, constants)
+    try:
+        engine = (Incremental if mode == "incremental" else Restart)(prog, options, deadline)
+        search = _satisficing if satisficing else optimal
+        found = search(engine, start, bound, deadline)
+    except Expired:
+        found = Found("timeout")
+    stats: dict[str, Any] = {
+        "ground_s": round(deadline.ground_s, 4),
+        "solve_s": round(deadline.solve_s, 4),
+        "horizons": len(found.trace),
+        "trace": found.trace,
+        "mode": mode,
+        "start_horizon": start,
+        "dialects": list(prog.convention.names),
+    }
+    if found.status != "sat":
+        status = PlanStatus.TIMEOUT if found.status == "timeout" else PlanStatus.NO_PLAN
+        return Plan(status, False, None, (), _finish(stats, deadline), lower, None)
+    h = found.horizon
+    assert h is not None
+    steps = read_plan(prog, found.atoms, h)
+    constants = [o for i, o in enumerate(options) if i and options[i - 1] == "-c"]
+    constants = [x for c in constants for x in ("-c", c)]
+    replay(prog, _atoms_of(prog, found, h), h, constants)
+    stats["expansion_replayed"] = bool(prog.macros) and replay_expansion(prog, steps, constants)
+    if satisficing:
+        steps = compress(steps)
+    length = len({s.step for s in steps})
+    optimal_ = not satisficing and (start == 0 or start_horizon == "auto")
+    if satisficing and lower is not None and length == lower:
+        optimal_ = True
+    stats["expanded_length"] = sum(1 if s.expands_to is None else len(s.expands_to) for s in steps)
+    return Plan(
+        PlanStatus.SOLVED, optimal_, length, tuple(steps), _finish(stats, deadline), lower, h
+    )
+
+
+def _satisficing(engine: Any, start: int, bound: int, deadline: Deadline) -> Found:
+    return satisficing(engine, start, bound, deadline)
+
+
+def _finish(stats: dict[str, Any], deadline: Deadline) -> dict[str, Any]:
+    return {"peak_rss_kib": peak_rss_kib(), **stats, "total_s": round(deadline.elapsed(), 4)}
+
+
+def _horizons(
+    prog: Program, start_horizon: int | str, max_horizon: int | None, lower: int | None
+) -> tuple[int, int]:
+    ms = prog.convention.multishot
+    if start_horizon == "auto":
+        start = lower or 0
+    elif isinstance(start_horizon, int) and start_horizon >= 0:
+        start = start_horizon
+    else:
+        raise InputError(f"start horizon must be a number >= 0 or 'auto', not {start_horizon!r}")
+    if ms is not None and ms.imin is not None:
+        start = max(start, ms.imin)
+    bound = max_horizon
+    if bound is None and ms is not None and ms.imax is not None:
+        bound = ms.imax
+    if bound is None:
+        bound = DEFAULT_BOUND
+    if bound < start:
+        raise InputError(f"the maximum horizon {bound} is below the start horizon {start}")
+    if ms is not None and ms.istop not in (None, "SAT"):
+        raise InputError(
+            f"istop={ms.istop}: clingo's incremental mode would go on until the program is "
+            f"{ms.istop.lower()}; macrogen plans, stopping at the first horizon with a plan "
+            "(leave istop out or set it to SAT)"
+        )
+    return start, bound
+
+
+def _options(
+    prog: Program, threads: int, configuration: str | None, constants: dict[str, str] | None
+) -> list[str]:
+    options: list[str] = []
+    if threads > 1:
+        options.append(f"--parallel-mode={threads}")
+    if configuration:
+        options.append(f"--configuration={configuration}")
+    for name, value in (constants or {}).items():
+        if name == prog.tm.horizon:
+            raise InputError(
+                f"the horizon constant {name} is the planner's own: use --max-horizon or "
+                "--start-horizon"
+            )
+        if not name.isidentifier():
+            raise InputError(f"'{name}' is not a constant's name")
+        options += ["-c", f"{name}={value}"]
+    return options
+
+
+def _atoms_of(prog: Program, found: Found, h: int) -> list[tuple[str, tuple[Any, ...], int]]:
+    """The action atoms of the plan as (name, arguments, step), clingo symbols kept."""
+    out = []
+    for sym in found.atoms:
+        pos = prog.actions.get((sym.name, len(sym.arguments)))
+        if pos is None or sym.negative:
+            continue
+        t = sym.arguments[pos]
+        if t.type.name != "Number" or not 0 <= t.number < h:
+            continue
+        out.append((sym.name, tuple(a for i, a in enumerate(sym.arguments) if i != pos), t.number))
+    return out
+
+
+def _lower_bound(program: Program) -> int | None:
+    from macrogen.domains import lower_bound
+
+    # the bound counts the model's own actions: macros (declared by the emitter's %@macro
+    # comments) are left out here and divide it; any other action voids it
+    simple = [(name, arity - 1) for name, arity in program.actions if name not in program.macros]
+    for f in program.instance_files:
+        lb = lower_bound(f, program.max_macro_length, actions=simple)
+        if lb is not None:
+            return lb
+    return None

@@ -1,0 +1,116 @@
+"""An encoding and its instances, read once for planning: as written, and in the internal
+form the planner solves (:mod:`macrogen.parse.dialects`)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from macrogen.asp import PASSING_KINDS, Parsed, check_safety, parse_program
+from macrogen.errors import InputError, SourceLocation
+from macrogen.fileio import read_text
+from macrogen.parse.dialects import Back, Convention, normalize
+from macrogen.timing import Key, TimeModel, analyse
+
+__all__ = ["Program", "internal_text", "load_program"]
+
+
+@dataclass
+class Program:
+    """An encoding and its instance files: ``original`` as written, ``parsed`` in the
+    internal form (actions at ``T`` read ``T``, time last, one shot), ``tm`` its time."""
+
+    encoding_files: list[str]
+    instance_files: list[str]
+    parsed: Parsed
+    tm: TimeModel
+    actions: dict[Key, int]  # action -> position of its time argument (the last)
+    convention: Convention
+    original: Parsed
+    macros: dict[str, Any] = field(default_factory=dict)  # name -> spec.MacroExpansion
+
+    @property
+    def files(self) -> list[str]:
+        return self.encoding_files + self.instance_files
+
+    @property
+    def max_macro_length(self) -> int:
+        return max((len(m.steps) for m in self.macros.values()), default=1)
+
+    @property
+    def horizon(self) -> str:
+        assert self.tm.horizon is not None
+        return self.tm.horizon
+
+    def back(self) -> Back:
+        """How internal atoms are written in the encoding's own convention."""
+        c = self.convention
+        return Back(
+            time_args=c.time_args,
+            horizon_offset=c.horizon_offset,
+            action_shift=c.action_shift,
+            shifted=frozenset(c.shifted),
+            timed=frozenset(self.tm.positions),
+            horizon=self.tm.horizon,
+            new_time_first=c.actions_time_first,
+        )
+
+
+def load_program(
+    encoding: str | Path | Sequence[str | Path],
+    instances: str | Path | Sequence[str | Path],
+    dialects: Sequence[str] | None = None,
+) -> Program:
+    enc = _paths(encoding)
+    inst = _paths(instances)
+    for f in inst:
+        read_text(f, "instance")  # a missing instance is named as one
+    original = parse_program(enc + inst)
+    encoding_files = [f for f in original.files if f not in inst]
+    if not any(s.kind != "program" for s in original.statements if s.location.file in enc):
+        raise InputError("the encoding holds no rules", SourceLocation(enc[0]))
+    check_safety(original, [f for f in encoding_files if f in original.raw])
+    from macrogen.spec import macro_directives  # the macro language is only needed here
+
+    macros = macro_directives(original)
+    extra = {(m.name, m.arity + 1) for m in macros.values()}
+    parsed, convention = normalize(original, dialects, lambda p: analyse(p, extra))
+    tm = analyse(parsed, extra)
+    if tm.horizon is None:
+        raise InputError(
+            "cannot find the horizon: no constant bounds the time steps ('T < timemax', "
+            "time(0..n) facts, a goal at the horizon) and no time facts in the instance",
+            SourceLocation(enc[0]),
+        )
+    if not tm.actions:
+        raise InputError(
+            "no actions found: an action is a choice rule head whose last argument is the "
+            "time step",
+            SourceLocation(enc[0]),
+        )
+    actions = {k: tm.positions[k] for k in tm.actions}
+    return Program(encoding_files, inst, parsed, tm, actions, convention, original, macros)
+
+
+def _paths(p: str | Path | Sequence[str | Path]) -> list[str]:
+    if isinstance(p, str | Path):
+        return [str(p)]
+    return [str(x) for x in p]
+
+
+def internal_text(parsed: Parsed) -> tuple[str, dict[int, SourceLocation]]:
+    """The internal program as one text for clingo, and the source of each of its lines."""
+    lines: list[str] = []
+    origins: dict[int, SourceLocation] = {}
+    for s in parsed.statements:
+        if s.kind in ("program", "dropped") or s.kind in PASSING_KINDS:
+            continue
+        text = s.internal_text.strip()
+        if not text:
+            continue
+        for part in text.split("\n"):
+            lines.append(part)
+            origins[len(lines)] = s.location
+    return "\n".join(lines) + "\n", origins
