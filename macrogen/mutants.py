@@ -36,7 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from macrogen.asp import parse_sources
-from macrogen.check import EquivalenceReport, check
+from macrogen.check import Counterexample, EquivalenceReport, PlanCounterexample, check
 from macrogen.errors import InputError, MacrogenError, SourceLocation
 from macrogen.fileio import read_text
 from macrogen.model import NOT, Atom, Cmp, Lit, Rule, Statement, Sym, Var
@@ -229,9 +229,9 @@ def mutants(path: str, macros: Sequence[str] | None = None) -> list[Mutant]:
                 ("drop-constraint", owner, s, None, f"drop the constraint '{_brief(rule)}'")
             )
     out: list[Mutant] = []
-    for k, (op, macro, s, new, site) in enumerate(edits, start=1):
+    for k, (op, macro, s, edited, site) in enumerate(edits, start=1):
         start = _offset(text, s)
-        replacement = new if new is not None else f"% (mutant: dropped) {_one_line(s.text)}"
+        replacement = edited if edited is not None else f"% (mutant: dropped) {_one_line(s.text)}"
         mutated = text[:start] + replacement + text[start + len(s.text) :]
         out.append(Mutant(k, op, macro, site, s.location, mutated))
     return out
@@ -310,12 +310,12 @@ def _run_mutant(
     return MutantResult(mutant, "survived", "", seconds)
 
 
-def _killed_by(cx: Any) -> str:
+def _killed_by(cx: Counterexample) -> str:
+    name = Path(cx.instance).name
+    if isinstance(cx, PlanCounterexample):
+        return f"plan level on {name}: {cx.reason}"
     args = ",".join(str(a) for a in cx.args)
     where = f"{cx.macro}({args})" if args else cx.macro
-    name = Path(cx.instance).name
-    if cx.kind == "plan":
-        return f"plan level on {name}: {cx.parted}"
     return f"{cx.kind} {where} on {name}, {cx.origin}"
 
 

@@ -13,14 +13,20 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from macrogen.check import Counterexample, EquivalenceReport, InstanceResult, check
+from macrogen.check import (
+    Counterexample,
+    EquivalenceReport,
+    InstanceResult,
+    PlanCounterexample,
+    check,
+)
 from macrogen.errors import InputError
 from macrogen.mutants import OPERATORS, MutantResult, SweepResult, sweep
 
 __all__ = ["register", "render", "render_sweep", "run"]
 
 
-def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "check",
         help="check a macro encoding against its base encoding on instances",
@@ -264,19 +270,22 @@ def _atoms(change: dict[str, Any]) -> str:
 
 
 def _counterexample(i: int, cx: Counterexample) -> list[str]:
+    if isinstance(cx, PlanCounterexample):
+        out = [f"  {i}. plan: {cx.macro} on {_short(cx.instance)} ({cx.origin})"]
+        if cx.state:
+            out.append(f"     state: {' '.join(cx.state)}")
+        if cx.plan:
+            steps = " ; ".join(
+                f"{s['action']}({','.join(str(a) for a in s['args'])})" for s in cx.plan
+            )
+            out.append(f"     plan: {steps}")
+        out.append(f"     {cx.reason}")
+        return out
     args = ",".join(str(a) for a in cx.args)
     head = f"{cx.macro}({args})" if args else cx.macro
     out = [f"  {i}. {cx.kind}: {head} on {_short(cx.instance)} ({cx.origin})"]
     if cx.state:
         out.append(f"     state: {' '.join(cx.state)}")
-    if cx.kind == "plan":
-        if cx.only_macro:
-            steps = " ; ".join(
-                f"{s['action']}({','.join(str(a) for a in s['args'])})" for s in cx.only_macro
-            )
-            out.append(f"     plan: {steps}")
-        out.append(f"     {cx.parted}")
-        return out
     if cx.only_macro:
         for c in cx.only_macro:
             out.append(f"     only the macro reaches:    {_atoms(c)}")

@@ -1,0 +1,181 @@
+"""The inputs of a check: the instance files, each encoding split by role (core, initial
+state, goal), each instance without the rules that give fluents."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import clingo
+import clingo.ast as A
+
+from macrogen.asp import SourceStatement, parse_program
+from macrogen.errors import InputError, SourceLocation
+from macrogen.model import Atom, Num
+from macrogen.plan import Program, load_program
+from macrogen.spec import MacroExpansion
+from macrogen.timing import atoms_of, key, offset_in
+
+__all__ = ["Encoding", "Fluent", "Instance", "instance_paths", "read_encoding", "read_instance"]
+
+
+def instance_paths(paths: Sequence[str | os.PathLike[str]]) -> list[str]:
+    """The instance files: files as given, directories searched for ``*.lp`` (sorted)."""
+    out: list[str] = []
+    for p in paths:
+        path = Path(p)
+        if path.is_dir():
+            found = sorted(str(f) for f in path.rglob("*.lp") if f.is_file())
+            if not found:
+                raise InputError("no *.lp instance files in this directory", SourceLocation(str(p)))
+            out.extend(found)
+        elif path.is_file():
+            out.append(str(path))
+        else:
+            raise InputError("no such instance file", SourceLocation(str(p)))
+    if not out:
+        raise InputError("no instances given (--instances PATH...)")
+    return out
+
+
+@dataclass(frozen=True)
+class Fluent:
+    name: str
+    arity: int  # without time
+    negated: bool = False
+
+
+@dataclass
+class Encoding:
+    """An encoding read for checking: its text split by role, its actions, its horizon."""
+
+    files: tuple[str, ...]
+    horizon: str
+    actions: dict[str, int]  # name -> arity without time
+    core: str  # everything but goal, #show and initial-state rules
+    initial: str
+    goal: str
+    macros: dict[str, MacroExpansion]  # its %@macro directives
+
+
+def _head_key(stm: SourceStatement) -> tuple[str, int] | None:
+    """Name and arity of the head atom of a rule (raw rules read again with clingo)."""
+    if stm.rule is not None:
+        head = stm.rule.head
+        return key(head) if isinstance(head, Atom) else None
+    found: list[tuple[str, int]] = []
+
+    def visit(node: A.AST) -> None:
+        if node.ast_type != A.ASTType.Rule or node.head.ast_type != A.ASTType.Literal:
+            return
+        atom = node.head.atom
+        if atom.ast_type != A.ASTType.SymbolicAtom:
+            return
+        sym = atom.symbol
+        if sym.ast_type == A.ASTType.Pool:
+            sym = sym.arguments[0]
+        if sym.ast_type == A.ASTType.UnaryOperation:
+            sym = sym.argument
+        if sym.ast_type == A.ASTType.Function:
+            found.append((sym.name, len(sym.arguments)))
+        elif (
+            sym.ast_type == A.ASTType.SymbolicTerm and sym.symbol.type == clingo.SymbolType.Function
+        ):
+            found.append((sym.symbol.name, len(sym.symbol.arguments)))
+
+    try:
+        A.parse_string(stm.text, visit)
+    except RuntimeError:
+        return None
+    return found[0] if found else None
+
+
+def read_encoding(files: Sequence[str], instance: str, fluents: set[tuple[str, int]]) -> Encoding:
+    program = load_program(list(files), [instance])
+    tm = program.tm
+    if tm.multishot:
+        raise InputError(
+            "check reads one-shot encodings (#const horizon, T < horizon); give the one-shot "
+            "form, from which the multi-shot one is derived",
+            SourceLocation(files[0]),
+        )
+    assert tm.horizon is not None
+    actions: dict[str, int] = {}
+    for (name, arity), pos in program.actions.items():
+        if pos != arity - 1:
+            raise InputError(
+                f"the time step of the action {name}/{arity} is not its last argument",
+                SourceLocation(files[0]),
+            )
+        actions[name] = arity - 1
+    core: list[str] = []
+    initial: list[str] = []
+    goal: list[str] = []
+    for i, s in enumerate(program.parsed.statements):
+        if s.location.file not in files or s.kind == "program":
+            continue
+        if s.kind == "show":
+            continue
+        text = s.text.rstrip()
+        role = _role(s, i, program, fluents)
+        {"goal": goal, "initial": initial}.get(role, core).append(text)
+    return Encoding(
+        tuple(files),
+        tm.horizon,
+        actions,
+        "\n".join(core) + "\n",
+        "\n".join(initial) + "\n",
+        "\n".join(goal) + "\n",
+        dict(program.macros),
+    )
+
+
+def _role(s: SourceStatement, i: int, program: Program, fluents: set[tuple[str, int]]) -> str:
+    """``goal`` (a constraint on the horizon only), ``initial`` (a fluent at a fixed time) or
+    ``core``."""
+    rule = s.rule
+    if rule is None:
+        return "core"
+    tm = program.tm
+    var = tm.rule_var.get(i)
+    refs = []
+    for atom, _ in atoms_of(rule):
+        pos = tm.positions.get(key(atom))
+        if pos is None or pos >= len(atom.args):
+            continue
+        refs.append((atom, offset_in(atom.args[pos], var, tm)))
+    if rule.head is None:
+        if refs and all(r is not None and (r.horizon or r.absolute is not None) for _, r in refs):
+            return "goal"
+        return "core"
+    if isinstance(rule.head, Atom) and key(rule.head) in fluents:
+        head_ref = next((r for a, r in refs if a is rule.head), None)
+        if head_ref is not None and head_ref.absolute is not None:
+            return "initial"
+    return "core"
+
+
+@dataclass
+class Instance:
+    path: str
+    full: str
+    static: str  # without the rules that give fluents
+    bound: int | None
+
+
+def read_instance(path: str, fluents: set[tuple[str, int]], horizon: str) -> Instance:
+    parsed = parse_program([path])
+    keep: list[str] = []
+    bound = None
+    for s in parsed.statements:
+        if s.kind == "program":
+            continue
+        if s.kind == "const" and s.name == horizon and s.value is not None:
+            if isinstance(s.value, Num):
+                bound = s.value.value
+        if s.kind == "rule" and _head_key(s) in fluents:
+            continue
+        keep.append(s.text.rstrip())
+    return Instance(path, parsed.texts[path], "\n".join(keep) + "\n", bound)

@@ -1,0 +1,52 @@
+"""The check of one instance: initial states, the walk, the plan level and the states along
+its plans, perturbed states; transitions compared at every state met."""
+
+from __future__ import annotations
+
+import time
+
+from macrogen.check.planlevel import plan_level
+from macrogen.check.programs import Setup
+from macrogen.check.report import InstanceResult
+from macrogen.check.session import Session
+from macrogen.check.solver import Stop, Timeout
+from macrogen.check.transitions import transitions
+from macrogen.check.walk import explore, perturb
+
+__all__ = ["check_instance"]
+
+
+def check_instance(setup: Setup, instance: str, deadline_left: float | None) -> InstanceResult:
+    """Check ``instance`` within ``deadline_left`` seconds (a worker process runs this)."""
+    deadline = None if deadline_left is None else time.monotonic() + deadline_left
+    return _run(Session(setup, instance, deadline))
+
+
+def _run(s: Session) -> InstanceResult:
+    """Initial states and the walk first (cheap), then the plan level and the states along
+    its plans, then the perturbed states."""
+    r = s.result
+    try:
+        initial = s.c.initial_states()
+        r.states["initial"] = len(initial)
+        for state in initial:
+            s.add_state(state, "initial state")
+        explore(s, initial)
+        transitions(s)
+        if s.o.plan_level:
+            before = len(s.origin)
+            plan_level(s)
+            r.states["plans"] = len(s.origin) - before
+            transitions(s)
+        perturb(s)
+        transitions(s)
+    except Timeout:
+        r.status = "timeout"
+    except Stop:
+        pass
+    r.states["total"] = len(s.origin)
+    r.states["compared"] = len(s.compared)
+    if r.differences:
+        r.status = "different"
+    r.stats = dict(s.c.stats)
+    return r
