@@ -5,8 +5,8 @@ what it is for.
 >>> sorted({m.operator for m in ms})                                # doctest: +SKIP
 ['drop-add', 'drop-constraint', 'drop-del', 'drop-pre', 'swap-args']
 >>> result = sweep("saes.lp", "maes.lp", ["inst.lp"], perturb=30)   # doctest: +SKIP
->>> result.kill_rate                                                # doctest: +SKIP
-1.0
+>>> result.kill_rate, len(result.proved)                            # doctest: +SKIP
+(1.0, 4)
 
 The mutants work on the encoding's structure (the parser's roles of its statements), one
 mutant per (operator, site), each changing one statement of one macro:
@@ -22,7 +22,11 @@ mutant per (operator, site), each changing one statement of one macro:
   a constraint counts the macro (``action(T, m(..)) :- m(..)`` for one action per step).
 
 A mutant that clingo cannot ground (a variable left unsafe by a dropped condition) is
-*stillborn* and left out of the kill rate.
+*stillborn* and left out of the kill rate. A mutant is *killed* by the symbolic check (its
+rule is not proved to be the composition of its sequence) or by the instances (a state or a
+plan shows a difference, reachable or not); one that the symbolic check proves is
+*equivalent* (it differs in a literal that changes nothing, such as the delete of an atom
+that the macro needs false) and is left out of the kill rate too.
 """
 
 from __future__ import annotations
@@ -44,7 +48,15 @@ from macrogen.parse import read_domain_text
 from macrogen.spec import macro_directives
 from macrogen.timing import body_atoms
 
-__all__ = ["OPERATORS", "Mutant", "MutantResult", "SweepResult", "mutants", "sweep"]
+__all__ = [
+    "OPERATORS",
+    "Mutant",
+    "MutantResult",
+    "OperatorCounts",
+    "SweepResult",
+    "mutants",
+    "sweep",
+]
 
 OPERATORS = ("drop-pre", "drop-del", "drop-add", "swap-args", "drop-constraint")
 
@@ -63,14 +75,20 @@ class Mutant:
 
 @dataclass(frozen=True)
 class MutantResult:
-    """``status``: ``killed`` (the check found a difference), ``survived``, ``stillborn``
-    (the mutant is not a valid encoding) or ``timeout``; ``killed_by`` names the check, the
-    macro and the state of the first difference."""
+    """``status``: ``killed`` (the symbolic check does not prove it, or the instances show a
+    difference), ``proved`` (the symbolic check proves it equivalent: no check can kill
+    it), ``survived`` (neither), ``stillborn`` (the mutant is not a valid encoding) or
+    ``timeout``. ``symbolic`` is the symbolic check's status and ``by_symbolic`` its first
+    difference; ``by_instances`` says whether the instances showed a difference, and
+    ``killed_by`` names the check, the macro and the state of the first."""
 
     mutant: Mutant
     status: str
     killed_by: str = ""
     seconds: float = 0.0
+    symbolic: str = ""
+    by_symbolic: str = ""
+    by_instances: bool = False
 
     def to_json(self) -> dict[str, Any]:
         m = self.mutant
@@ -81,9 +99,29 @@ class MutantResult:
             "site": m.site,
             "line": m.location.line,
             "status": self.status,
+            "symbolic": self.symbolic,
+            "by_symbolic": self.by_symbolic,
+            "by_instances": self.by_instances,
             "killed_by": self.killed_by,
             "seconds": round(self.seconds, 3),
         }
+
+
+@dataclass(frozen=True)
+class OperatorCounts:
+    """The mutants of one operator: ``valid`` (not stillborn), killed by the symbolic check,
+    by the instances, by either (``killed``), proved equivalent, surviving."""
+
+    valid: int
+    stillborn: int
+    symbolic: int
+    instances: int
+    killed: int
+    proved: int
+    survived: int
+
+    def to_json(self) -> dict[str, int]:
+        return dict(self.__dict__)
 
 
 @dataclass(frozen=True)
@@ -100,26 +138,39 @@ class SweepResult:
         return [r for r in self.results if r.status == "killed"]
 
     @property
-    def kill_rate(self) -> float:
-        valid = self.valid
-        return len(self.killed) / len(valid) if valid else 1.0
+    def proved(self) -> list[MutantResult]:
+        """The mutants that the symbolic check proves equivalent to their macro's sequence."""
+        return [r for r in self.results if r.status == "proved"]
 
-    def by_operator(self) -> dict[str, tuple[int, int, int]]:
-        """operator -> (killed, valid, stillborn)."""
-        out: dict[str, tuple[int, int, int]] = {}
+    @property
+    def kill_rate(self) -> float:
+        """Killed mutants among the valid ones that are not proved equivalent."""
+        killable = len(self.valid) - len(self.proved)
+        return len(self.killed) / killable if killable else 1.0
+
+    def by_operator(self) -> dict[str, OperatorCounts]:
+        out: dict[str, OperatorCounts] = {}
         for op in OPERATORS:
             rs = [r for r in self.results if r.mutant.operator == op]
             if not rs:
                 continue
-            killed = sum(r.status == "killed" for r in rs)
             stillborn = sum(r.status == "stillborn" for r in rs)
-            out[op] = (killed, len(rs) - stillborn, stillborn)
+            out[op] = OperatorCounts(
+                len(rs) - stillborn,
+                stillborn,
+                sum(r.symbolic == "not proved" for r in rs),
+                sum(r.by_instances for r in rs),
+                sum(r.status == "killed" for r in rs),
+                sum(r.status == "proved" for r in rs),
+                sum(r.status == "survived" for r in rs),
+            )
         return out
 
     @property
     def exit_status(self) -> int:
-        """0: the original passed and every valid mutant was killed; 1: the original failed
-        or a mutant survived; 3: a run timed out before anything failed."""
+        """0: the original is not NOT EQUIVALENT and every valid mutant was killed or proved
+        equivalent; 1: the original is NOT EQUIVALENT or a mutant survived; 3: a run timed
+        out before anything failed."""
         if self.original.exit_status == 1:
             return 1
         if any(r.status == "survived" for r in self.results):
@@ -131,15 +182,14 @@ class SweepResult:
     def to_json(self) -> dict[str, Any]:
         return {
             "original": {
+                "verdict": self.original.verdict.value,
                 "status": self.original.status,
                 "exit_status": self.original.exit_status,
             },
             "mutants": [r.to_json() for r in self.results],
-            "by_operator": {
-                op: {"killed": k, "valid": v, "stillborn": s}
-                for op, (k, v, s) in self.by_operator().items()
-            },
+            "by_operator": {op: c.to_json() for op, c in self.by_operator().items()},
             "killed": len(self.killed),
+            "proved": len(self.proved),
             "valid": len(self.valid),
             "kill_rate": round(self.kill_rate, 4),
             "exit_status": self.exit_status,
@@ -301,13 +351,21 @@ def _run_mutant(
     except MacrogenError as err:
         return MutantResult(mutant, "stillborn", str(err), time.monotonic() - t0)
     seconds = time.monotonic() - t0
-    if report.status == "different":
-        cx = report.counterexamples[0] if report.counterexamples else None
-        by = "a difference" if cx is None else _killed_by(cx)
-        return MutantResult(mutant, "killed", by, seconds)
-    if report.status == "timeout":
-        return MutantResult(mutant, "timeout", "", seconds)
-    return MutantResult(mutant, "survived", "", seconds)
+    symbolic = report.proof.status.value
+    first = report.proof.differences()
+    by_symbolic = first[0].text if first else ""
+    cx = report.counterexamples[0] if report.counterexamples else None
+    by_instances = report.differences > 0
+    killed_by = "" if not by_instances else "a difference" if cx is None else _killed_by(cx)
+    if by_instances or symbolic == "not proved":
+        status = "killed"
+    elif symbolic == "proved":
+        status = "proved"
+    elif report.status == "timeout":
+        status = "timeout"
+    else:
+        status = "survived"
+    return MutantResult(mutant, status, killed_by, seconds, symbolic, by_symbolic, by_instances)
 
 
 def _killed_by(cx: Counterexample) -> str:

@@ -7,7 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from macrogen.check import CheckOptions, _Context, _prepare, check, instance_paths
+from macrogen.check import CheckOptions, PlanCounterexample, check, instance_paths
+from macrogen.check.programs import Context
+from macrogen.check.report import Verdict
+from macrogen.check.run import prepare
 from macrogen.cli import main
 from macrogen.errors import InputError, SpecError
 from macrogen.mutants import OPERATORS, mutants, sweep
@@ -31,6 +34,26 @@ PAPER_MACROS = ("linkToCentralTake", "changeAngle_release", "take_changeAngle_re
 SIMPLE = ("move_link_to_central", "take_links_to_move", "changeAngle", "release_links")
 
 
+TAKE_RULE = (
+    "{ take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T) } :- connected(J,L1), connected(J,L2), "
+    "L1 != L2, gripper(G1), gripper(G2), G1 != G2, next_angle(A1,A2), time(T), T < timemax, "
+    "in_centre(J,T), free(G1,T), free(G2,T), hasAngle(L1,A2,T), not in_hand(L1,T), "
+    "not in_hand(L2,T)."
+)
+
+
+@pytest.fixture
+def dropped_free(tmp_path: Path) -> str:
+    """maes.lp with free(G1), free(G2) dropped from take_changeAngle_release's choice rule:
+    equivalent on every reachable state (the grippers are free exactly when nothing is in
+    hand), not the composition of its steps."""
+    text = Path(MAES).read_text()
+    assert text.count(TAKE_RULE) == 1
+    path = tmp_path / "maes_dropped_free.lp"
+    path.write_text(text.replace(TAKE_RULE, TAKE_RULE.replace(" free(G1,T), free(G2,T),", "")))
+    return str(path)
+
+
 # ---------------------------------------------------------------------------------------------
 # the generated encodings pass
 
@@ -38,6 +61,7 @@ SIMPLE = ("move_link_to_central", "take_links_to_move", "changeAngle", "release_
 def test_maes_is_equivalent_on_small_instances() -> None:
     report = check(SAES, MAES, SMALL, depth=2, perturb=40)
     assert report.status == "equivalent" and report.exit_status == 0
+    assert report.verdict is Verdict.PROVED and not report.exhaustive
     assert report.differences == 0 and not report.counterexamples
     names = {s.name: s for s in report.summaries}
     assert set(names) == set(PAPER_MACROS) | set(SIMPLE)
@@ -62,13 +86,17 @@ def test_maes_only_is_equivalent() -> None:
     assert report.status == "equivalent"
     assert {s.kind for s in report.summaries} == {"macro"}
     assert "base_plan_in_macro_encoding" not in report.instances[0].plan
+    # the parser does not read the emitted macros-only form back (its frame rules name the
+    # simple actions it leaves out): no proof, said so, and the reachable-state verdict
+    assert report.proof.error and "the parser cannot read the macro encoding" in report.proof.error
+    assert report.verdict is Verdict.REACHABLE and report.exit_status == 4
 
 
 def test_successors_of_reused_programs_match_fresh_runs() -> None:
     """The state's atoms are externals of a program grounded once; every successor found
     that way must be what a program grounded with the state as facts gives, and no more."""
-    setup = _prepare((SAES,), (MAES,), SMALL[0], None, CheckOptions())
-    ctx = _Context(setup, SMALL[0], None)
+    setup = prepare((SAES,), (MAES,), SMALL[0], None, CheckOptions())
+    ctx = Context(setup, SMALL[0], None)
     start = ctx.initial_states()[0]
     states = [start]
     single, _ = ctx.one_step(ctx.base, start)
@@ -96,8 +124,8 @@ def test_successor_counts_agree_with_a_plain_clingo_call() -> None:
     """The number of one-step successors of the initial state, counted independently."""
     import clingo
 
-    setup = _prepare((SAES,), (MAES,), SMALL[0], None, CheckOptions())
-    ctx = _Context(setup, SMALL[0], None)
+    setup = prepare((SAES,), (MAES,), SMALL[0], None, CheckOptions())
+    ctx = Context(setup, SMALL[0], None)
     start = ctx.initial_states()[0]
     single, multi = ctx.one_step(ctx.macro, start)
     assert not multi
@@ -120,6 +148,17 @@ def test_successor_counts_agree_with_a_plain_clingo_call() -> None:
 def test_hand_written_linkToCentral_Grasp_is_not_equivalent() -> None:
     report = check(SAES, GRASP, SMALL[:1], spec=GRASP_SPEC, depth=2)
     assert report.status == "different" and report.exit_status == 1
+    assert report.verdict is Verdict.NOT_EQUIVALENT
+    # not proved, and the literals named: the joint it tests is not the joint it centres
+    proof = report.proof.of("linkToCentral_Grasp")
+    assert proof is not None and proof.status.value == "not proved"
+    assert {d.text for d in proof.differences} == {
+        "the macro lacks the negative precondition not in_centre(J) of "
+        "move_link_to_central (step 1)",
+        "the macro has the negative precondition not in_centre(J1), which the composition "
+        "does not have",
+        "the macro has the static condition joint(J1), which the composition does not have",
+    }
     transitions = [c for c in report.counterexamples if c.kind == "transition"]
     assert transitions
     for cx in transitions:
@@ -144,14 +183,16 @@ def test_hand_written_macro_is_rejected_at_plan_level_too() -> None:
     plans = [c for c in report.counterexamples if c.kind == "plan"]
     assert plans, "an optimal plan of the hand-written encoding uses the slip"
     cx = plans[0]
-    assert cx.macro == "linkToCentral_Grasp" and cx.parted_step == 1
-    assert "rejects the expanded macro plan at simple step 1" in cx.parted
-    assert cx.only_macro[0]["action"] == "linkToCentral_Grasp"
+    assert isinstance(cx, PlanCounterexample)
+    assert cx.macro == "linkToCentral_Grasp" and cx.step == 1
+    assert "rejects the expanded macro plan at simple step 1" in cx.reason
+    assert cx.plan[0]["action"] == "linkToCentral_Grasp"
     assert report.instances[0].plan["agree"] is False
 
 
 def test_hand_written_macro_needs_a_spec() -> None:
-    with pytest.raises(SpecError, match=r"linkToCentral_Grasp.*--spec"):
+    # its name does not say its sequence: 'grasp' is no action of the base
+    with pytest.raises(SpecError, match=r"linkToCentral_Grasp.*'grasp' matches no action.*--spec"):
         check(SAES, GRASP, SMALL[:1])
 
 
@@ -160,7 +201,9 @@ def test_fail_fast_stops_at_the_first_difference() -> None:
     assert report.differences == 1 and len(report.counterexamples) == 1
 
 
-def test_a_changed_simple_action_is_a_difference(tmp_path: Path) -> None:
+def test_a_changed_simple_action_is_not_proved_and_shown(tmp_path: Path) -> None:
+    """A kept simple action that lacks a precondition: the symbolic check names it, and a
+    state targeted at it (not reachable: a grasped link away from the centre) shows it."""
     text = Path(MAES).read_text()
     old = "in_centre(J,T), grasped(G1,L1,T), grasped(G2,L2,T), hasAngle(L1,A2,T)."
     assert text.count(old) == 2  # changeAngle, and the macro changeAngle_release
@@ -168,10 +211,19 @@ def test_a_changed_simple_action_is_a_difference(tmp_path: Path) -> None:
     changed.write_text(
         text.replace(old, "grasped(G1,L1,T), grasped(G2,L2,T), hasAngle(L1,A2,T).", 1)
     )
-    report = check(SAES, str(changed), SMALL[:1], plan_level=False, perturb=60)
-    assert report.status == "different"
-    kinds = {(c.kind, c.macro) for c in report.counterexamples}
-    assert ("transition", "changeAngle (kept action)") in kinds
+    report = check(SAES, str(changed), SMALL[:1], plan_level=False)
+    proof = report.proof.of("changeAngle")
+    assert proof is not None and proof.kind == "kept"
+    assert [d.text for d in proof.differences] == [
+        "the macro encoding's changeAngle lacks the precondition in_centre(J) of the base's "
+        "changeAngle"
+    ]
+    kinds = {(c.kind, c.macro, c.reachable) for c in report.counterexamples}
+    assert ("transition", "changeAngle (kept action)", None) in kinds
+    assert all(c.origin.startswith("targeted at 'in_centre(J)'") for c in report.counterexamples)
+    # equivalent on the reachable states met (in them, grasped links are at the centre)
+    assert report.status == "equivalent" and report.verdict is Verdict.REACHABLE
+    assert report.exit_status == 4
 
 
 # ---------------------------------------------------------------------------------------------
@@ -232,38 +284,46 @@ def test_a_dropped_local_constraint_is_rejected(tmp_path: Path) -> None:
     assert cx.macro == "ul" and cx.only_macro and not cx.only_sequence
 
 
+EQUIVALENT_MUTANTS = {
+    (
+        "take_changeAngle_release",
+        "drop 'not take_changeAngle_release(L,_,_,_,_,_,_,T)' from the frame of in_hand/2",
+    ),
+    (
+        "take_changeAngle_release",
+        "drop 'not take_changeAngle_release(_,L,_,_,_,_,_,T)' from the frame of in_hand/2",
+    ),
+    (
+        "take_changeAngle_release",
+        "drop the effect 'free(G1,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).'",
+    ),
+    (
+        "take_changeAngle_release",
+        "drop the effect 'free(G2,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).'",
+    ),
+}
+
+
 @pytest.mark.slow
 def test_mutant_sweep_kills_every_mutant_that_is_not_equivalent() -> None:
     result = sweep(SAES, MAES, SMALL, jobs=2, depth=2, perturb=200, plan_level=False)
     assert result.original.status == "equivalent"
-    survivors = {(r.mutant.macro, r.mutant.site) for r in result.results if r.status == "survived"}
+    assert result.original.verdict is Verdict.PROVED
     # equivalent on every state (docs/checking.md): the macro's preconditions already make
-    # the dropped delete or add a no-op
-    assert survivors == {
-        (
-            "take_changeAngle_release",
-            "drop 'not take_changeAngle_release(L,_,_,_,_,_,_,T)' from the frame of in_hand/2",
-        ),
-        (
-            "take_changeAngle_release",
-            "drop 'not take_changeAngle_release(_,L,_,_,_,_,_,T)' from the frame of in_hand/2",
-        ),
-        (
-            "take_changeAngle_release",
-            "drop the effect 'free(G1,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).'",
-        ),
-        (
-            "take_changeAngle_release",
-            "drop the effect 'free(G2,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).'",
-        ),
-    }
+    # the dropped delete or add a no-op; the symbolic check proves them, and the instances,
+    # perturbation included, find no difference either
+    proved = {(r.mutant.macro, r.mutant.site) for r in result.results if r.status == "proved"}
+    assert proved == EQUIVALENT_MUTANTS
+    assert all(not r.by_instances for r in result.results if r.status == "proved")
+    assert not [r for r in result.results if r.status in ("survived", "timeout")]
     stillborn = [r for r in result.results if r.status == "stillborn"]
     assert all("unsafe variables" in r.killed_by for r in stillborn)
     assert all(r.mutant.operator == "drop-pre" for r in stillborn)
-    assert not [r for r in result.results if r.status == "timeout"]
-    for op, (killed, _, _) in result.by_operator().items():
-        assert killed > 0, op
-    assert len(result.killed) == len(result.valid) - 4
+    for op, c in result.by_operator().items():
+        assert c.killed == c.symbolic == c.valid - c.proved, op
+        assert c.instances == c.killed, op  # with perturbation, the instances kill them all
+    assert result.kill_rate == 1.0 and len(result.killed) == len(result.valid) - 4
+    assert result.exit_status == 0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -292,6 +352,8 @@ def test_corpus_macros_are_equivalent(
     report = check(base, str(macro), [str(CORPUS / f"{instance}.lp")], depth=3, perturb=60)
     assert report.status == "equivalent", [c.to_json() for c in report.counterexamples[:2]]
     assert all(s.transitions > 0 for s in report.summaries if s.kind == "macro")
+    # the composer's output is its composition (auxiliary rules and intermediate states too)
+    assert report.verdict is Verdict.PROVED, [d.text for d in report.proof.differences()]
 
 
 def test_existential_step_arguments_in_a_spec(tmp_path: Path) -> None:
@@ -306,12 +368,18 @@ def test_existential_step_arguments_in_a_spec(tmp_path: Path) -> None:
     assert report.status == "equivalent"
     bu = next(s for s in report.summaries if s.name == "bu")
     assert bu.transitions > 0 and bu.source.startswith("spec ")
+    # the emitted bu boards at the lift's floor F, the spec at any floor: equal where the
+    # lift is at one floor, not for all states
+    proof = report.proof.of("bu")
+    assert proof is not None and proof.status.value == "not proved"
+    assert any("waiting(P,F)" in d.text for d in proof.differences)
+    assert report.verdict is Verdict.REACHABLE
 
 
 def test_a_spec_with_inferred_bindings_means_what_the_composer_infers() -> None:
     spec = str(ROOT / "encodings" / "macros" / "paper.macros")
     report = check(SAES, MAES, SMALL[:1], spec=spec, plan_level=False)
-    assert report.status == "equivalent"
+    assert report.status == "equivalent" and report.verdict is Verdict.PROVED
     sources = {m.name: m.source for m in report.macros}
     assert sources["linkToCentralTake"].endswith("(bindings inferred)")
     assert not sources["changeAngle_release"].endswith("(bindings inferred)")
@@ -339,6 +407,10 @@ def test_cli_equivalent_and_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert status == 0 and not err
     data = json.loads(out)
     assert data["status"] == "equivalent" and data["exit_status"] == 0
+    assert data["verdict"] == "PROVED" and data["proof"]["status"] == "proved"
+    assert {m["name"]: m["status"] for m in data["proof"]["macros"]} == dict.fromkeys(
+        PAPER_MACROS + SIMPLE, "proved"
+    )
     assert {m["name"] for m in data["macros"]} == set(PAPER_MACROS) | set(SIMPLE)
     assert set(data["macros"][0]) == {
         "name",
@@ -350,7 +422,8 @@ def test_cli_equivalent_and_json(capsys: pytest.CaptureFixture[str]) -> None:
         "differences",
     }
     inst = data["instances"][0]
-    assert set(inst) >= {"file", "status", "states", "plan", "differences", "stats"}
+    assert set(inst) >= {"file", "status", "states", "coverage", "plan", "differences", "stats"}
+    assert inst["coverage"]["exhaustive"] is False and inst["coverage"]["stopped"] == "depth"
     assert data["counterexamples"] == [] and data["differences"] == 0
     assert data["options"]["depth"] == 2
 
@@ -376,8 +449,12 @@ def test_cli_difference_text_and_json(capsys: pytest.CaptureFixture[str]) -> Non
         "only_sequence",
         "parted",
         "parted_step",
+        "reachable",
     }
     assert cx["kind"] == "transition" and cx["macro"] == "linkToCentral_Grasp"
+    assert cx["reachable"] is True
+    assert data["verdict"] == "NOT EQUIVALENT"
+    assert data["proof"]["macros"][0]["status"] == "not proved"
     assert set(cx["only_macro"][0]) == {"added", "removed", "state"}
 
 
@@ -416,10 +493,16 @@ def test_cli_bad_input_is_one_line_with_status_2(
         assert err.count("\n") == 1 and message in err, err
 
 
-def test_cli_time_out_is_status_3(capsys: pytest.CaptureFixture[str]) -> None:
+def test_cli_time_out_is_status_3(capsys: pytest.CaptureFixture[str], dropped_free: str) -> None:
     hard = str(DATA / "bench" / "5_4" / "instance_02.lp")  # the base needs > 10 steps
-    status, out, _ = _cli(capsys, SAES, MAES, "--instances", hard, "--timeout", "2")
+    status, out, _ = _cli(capsys, SAES, dropped_free, "--instances", hard, "--timeout", "2")
     assert status == 3 and "TIME OUT" in out
+
+
+def test_cli_a_proof_is_not_undone_by_a_time_out(capsys: pytest.CaptureFixture[str]) -> None:
+    hard = str(DATA / "bench" / "5_4" / "instance_02.lp")
+    status, out, _ = _cli(capsys, SAES, MAES, "--instances", hard, "--timeout", "2")
+    assert status == 0 and "PROVED" in out and "timeout" in out
 
 
 def test_cli_mutants_json(capsys: pytest.CaptureFixture[str]) -> None:
@@ -437,7 +520,18 @@ def test_cli_mutants_json(capsys: pytest.CaptureFixture[str]) -> None:
     )
     data = json.loads(out)
     assert status == 0 and data["exit_status"] == 0
-    assert data["original"]["status"] == "equivalent"
+    assert data["original"]["status"] == "equivalent" and data["original"]["verdict"] == "PROVED"
     assert set(data["by_operator"]) == {"swap-args"}
     assert data["killed"] == data["valid"] == 6 and data["kill_rate"] == 1.0
-    assert all(m["status"] == "killed" and m["killed_by"] for m in data["mutants"])
+    assert data["by_operator"]["swap-args"] == {
+        "valid": 6,
+        "stillborn": 0,
+        "symbolic": 6,
+        "instances": 6,
+        "killed": 6,
+        "proved": 0,
+        "survived": 0,
+    }
+    for m in data["mutants"]:
+        assert m["status"] == "killed" and m["killed_by"] and m["symbolic"] == "not proved"
+        assert m["by_symbolic"].startswith("the macro has the ")

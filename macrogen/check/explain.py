@@ -58,6 +58,7 @@ def explain(
         tuple(change(state, x) for x in only_s),
         parted,
         step,
+        s.reachability(state),
     )
 
 

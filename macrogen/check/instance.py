@@ -1,5 +1,5 @@
 """The check of one instance: initial states, the walk, the plan level and the states along
-its plans, perturbed states; transitions compared at every state met."""
+its plans, perturbed states, targeted states; transitions compared at every state met."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from macrogen.check.report import InstanceResult
 from macrogen.check.session import Session
 from macrogen.check.solver import Stop, Timeout
 from macrogen.check.transitions import transitions
-from macrogen.check.walk import explore, perturb
+from macrogen.check.walk import explore, perturb, target
 
 __all__ = ["check_instance"]
 
@@ -40,13 +40,19 @@ def _run(s: Session) -> InstanceResult:
             transitions(s)
         perturb(s)
         transitions(s)
+        target(s)
+        transitions(s)
     except Timeout:
         r.status = "timeout"
+        if not s.closed:
+            r.coverage.stopped = "timeout"
     except Stop:
         pass
     r.states["total"] = len(s.origin)
     r.states["compared"] = len(s.compared)
-    if r.differences:
+    r.coverage.visited = len(s.reachable & s.compared)
+    r.coverage.reachable = len(s.reachable) if s.closed else None
+    if r.differences > r.unreachable:
         r.status = "different"
     r.stats = dict(s.c.stats)
     return r

@@ -67,9 +67,14 @@ def macro_maps(
     macro_actions: dict[str, int],
     directives: dict[str, MacroExpansion],
     spec: str | None,
+    macro_domain: Domain | None = None,
+    allow_unused: bool = False,
 ) -> list[MacroMap]:
     """The macros of the macro encoding and their sequences: from its ``%@macro`` directives,
-    overridden by the spec when one is given."""
+    overridden by the spec when one is given; a macro without either gets the sequence its
+    name says (:mod:`macrogen.check.names`), read from ``macro_domain``. With
+    ``allow_unused``, a parameter may occur in no step (an argument the sequence ignores:
+    the symbolic check can compare such a macro, the instances cannot)."""
     maps = {name: MacroMap.of_expansion(m) for name, m in directives.items()}
     if spec is not None:
         specs = read_spec(spec)
@@ -82,14 +87,11 @@ def macro_maps(
                     s.location,
                 )
             maps[s.name] = _from_spec(s, table, base_domain)
-    for m in maps.values():
-        _validate(m, base_actions, macro_actions)
     for name in macro_actions:
         if name not in base_actions and name not in maps:
-            raise SpecError(
-                f"the macro encoding's action '{name}' is not an action of the base and no "
-                "%@macro directive or --spec says which sequence it stands for"
-            )
+            maps[name] = _by_name(name, base_domain, macro_domain)
+    for m in maps.values():
+        _validate(m, base_actions, macro_actions, allow_unused)
     for name in maps:
         if name in base_actions:
             raise SpecError(
@@ -98,7 +100,25 @@ def macro_maps(
     return [maps[n] for n in macro_actions if n in maps]
 
 
-def _validate(m: MacroMap, base_actions: dict[str, int], macro_actions: dict[str, int]) -> None:
+def _by_name(name: str, base: Domain, macro: Domain | None) -> MacroMap:
+    from macrogen.check.names import infer_map
+
+    schema = macro.action(name) if macro is not None else None
+    refusal = (
+        f"the macro encoding's action '{name}' is not an action of the base and no "
+        "%@macro directive or --spec says which sequence it stands for"
+    )
+    if schema is None:
+        raise SpecError(refusal)
+    try:
+        return infer_map(name, schema, base, schema.location)
+    except SpecError as err:
+        raise SpecError(f"{refusal}; {err.message}: give it with --spec", schema.location) from None
+
+
+def _validate(
+    m: MacroMap, base_actions: dict[str, int], macro_actions: dict[str, int], allow_unused: bool
+) -> None:
     """The macro is an action of the macro encoding with as many arguments as its head, its
     steps are actions of the base with their numbers of arguments, every parameter is used."""
     name = m.name
@@ -127,7 +147,7 @@ def _validate(m: MacroMap, base_actions: dict[str, int], macro_actions: dict[str
         for a in args:
             seen.update(term_vars(a))
     missing = [p for p in m.params if p not in seen]
-    if missing:
+    if missing and not allow_unused:
         raise SpecError(
             f"the parameter {missing[0]} of macro '{name}' occurs in none of its steps",
             m.location,

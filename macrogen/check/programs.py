@@ -14,13 +14,14 @@ instance without its fluent facts, a state fixed at time 0 and a few rules of th
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import clingo
 
 from macrogen.check.inputs import Encoding, Fluent, read_instance
 from macrogen.check.macromaps import MacroMap, call
+from macrogen.check.proof import Difference, ProofReport
 from macrogen.check.report import CheckOptions
 from macrogen.check.solver import (
     Key2,
@@ -48,6 +49,18 @@ class Setup:
     maps: tuple[MacroMap, ...]
     schemas: tuple[ActionSchema, ...]
     options: CheckOptions
+    proof: ProofReport = field(default_factory=lambda: ProofReport((), error="not run"))
+
+    @property
+    def targets(self) -> list[Difference]:
+        """The literals of fluents that the symbolic check finds different, once each."""
+        out: list[Difference] = []
+        for d in self.proof.differences():
+            if d.fluent is None or d.want is None:
+                continue
+            if all((x.fluent, x.want) != (d.fluent, d.want) for x in out):
+                out.append(d)
+        return out
 
 
 def _vs(n: int, prefix: str = "X") -> list[str]:

@@ -12,8 +12,10 @@ from macrogen.check.inputs import Fluent, instance_paths, read_encoding
 from macrogen.check.instance import check_instance
 from macrogen.check.macromaps import macro_maps
 from macrogen.check.programs import Setup
+from macrogen.check.proof import ProofReport, prove
 from macrogen.check.report import CheckOptions, EquivalenceReport, InstanceResult, MacroSummary
-from macrogen.errors import InputError, SourceLocation
+from macrogen.errors import InputError, MacrogenError, SourceLocation
+from macrogen.model import Domain
 
 __all__ = ["check", "prepare"]
 
@@ -24,9 +26,10 @@ def check(
     instances: Sequence[str],
     *,
     spec: str | None = None,
-    depth: int = 2,
+    depth: int | None = 2,
     max_states: int = 300,
     perturb: int = 0,
+    targets: int = 20,
     plans: int = 10,
     max_horizon: int | None = None,
     timeout: float | None = None,
@@ -38,8 +41,11 @@ def check(
 ) -> EquivalenceReport:
     """Check ``macro`` against ``base`` on ``instances`` (see :mod:`macrogen.check`)."""
     start = time.monotonic()
-    if depth < 0 or max_states < 0 or perturb < 0 or plans < 0 or jobs < 1:
-        raise InputError("--depth, --states, --perturb and --plans must be >= 0, --jobs >= 1")
+    counts = (0 if depth is None else depth, max_states, perturb, targets, plans)
+    if min(counts) < 0 or jobs < 1:
+        raise InputError(
+            "--depth, --states, --perturb, --targets and --plans must be >= 0, --jobs >= 1"
+        )
     if max_counterexamples < 1:
         raise InputError("--max-counterexamples must be at least 1")
     options = CheckOptions(
@@ -53,6 +59,7 @@ def check(
         max_counterexamples,
         fail_fast,
         plan_level,
+        targets,
     )
     base_files = (base,) if isinstance(base, str) else tuple(base)
     macro_files = (macro,) if isinstance(macro, str) else tuple(macro)
@@ -70,6 +77,7 @@ def check(
         [cx for r in results for cx in r.counterexamples],
         options,
         time.monotonic() - start,
+        setup.proof,
     )
 
 
@@ -145,7 +153,8 @@ def prepare(
     spec: str | None,
     options: CheckOptions,
 ) -> Setup:
-    """Read both encodings and the macros' sequences once, for every instance."""
+    """Read both encodings and the macros' sequences once, for every instance, and run the
+    symbolic check."""
     from macrogen.parse import load_domain
 
     for f in (*base_files, *macro_files):
@@ -158,5 +167,15 @@ def prepare(
     keys = {(f.name, f.arity + 1) for f in fluents}
     base = read_encoding(base_files, first_instance, keys)
     macro = read_encoding(macro_files, first_instance, keys)
-    maps = macro_maps(domain, base.actions, macro.actions, macro.macros, spec)
-    return Setup(base, macro, fluents, tuple(maps), tuple(domain.actions), options)
+    try:
+        macro_domain: Domain | None = load_domain(list(macro_files))
+        unread = ""
+    except MacrogenError as err:
+        macro_domain, unread = None, f"the parser cannot read the macro encoding: {err}"
+    maps = macro_maps(domain, base.actions, macro.actions, macro.macros, spec, macro_domain)
+    if macro_domain is None:
+        proof = ProofReport((), error=unread)
+    else:
+        kept = [a for a in base.actions if macro.actions.get(a) == base.actions[a]]
+        proof = prove(domain, macro_domain, maps, kept)
+    return Setup(base, macro, fluents, tuple(maps), tuple(domain.actions), options, proof)

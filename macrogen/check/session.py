@@ -23,6 +23,8 @@ class Session:
         self.o = setup.options
         self.result = InstanceResult(instance)
         self.origin: dict[State, str] = {}
+        self.reachable: set[State] = set()  # the states met from an initial state
+        self.closed = False  # the walk met every reachable state
         self.compared: set[State] = set()
         self.base_step: dict[State, tuple[dict[Key2, set[State]], list[Any]]] = {}
         self.detailed: dict[tuple[str, str], int] = {}
@@ -34,12 +36,28 @@ class Session:
                 a, f"{a} of the base encoding", "kept simple action", kind="kept"
             )
 
-    def add_state(self, s: State, origin: str) -> bool:
-        """Remember ``s`` (and where it came from) unless it is known; True if it was new."""
+    def add_state(self, s: State, origin: str, reachable: bool = True) -> bool:
+        """Remember ``s`` (where it came from, and whether it was reached from an initial
+        state) unless it is known; True if it was new."""
         if s in self.origin:
             return False
         self.origin[s] = origin
+        if reachable:
+            self.reachable.add(s)
         return True
+
+    def reachability(self, s: State) -> bool | None:
+        """True: ``s`` is reachable; False: it is not (the walk met every reachable state);
+        None: not known."""
+        if s in self.reachable:
+            return True
+        return False if self.closed else None
+
+    def count_difference(self, s: State | None) -> None:
+        """One more difference, at state ``s`` (None: at the plan level)."""
+        self.result.differences += 1
+        if s is not None and self.reachability(s) is not True:
+            self.result.unreachable += 1
 
     def base_successors(self, s: State) -> tuple[dict[Key2, set[State]], list[Any]]:
         if s not in self.base_step:
@@ -55,9 +73,10 @@ class Session:
         self.detailed[quota] = self.detailed.get(quota, 0) + 1
         return True
 
-    def difference(self, cx: Counterexample, name: str) -> None:
-        """Count one difference and keep ``cx`` if the quota allows."""
-        self.result.differences += 1
+    def difference(self, cx: Counterexample, name: str, state: State | None = None) -> None:
+        """Count one difference (at ``state``, None at the plan level) and keep ``cx`` if
+        the quota allows."""
+        self.count_difference(state)
         if cx.kind != "plan" and name in self.result.summaries:
             self.result.summaries[name].differences += 1
         if self.quota_left(cx.kind, name):

@@ -72,8 +72,10 @@ def _concurrency(s: Session, state: State, mac_multi: list[Any]) -> None:
                 only_macro=(change(state, succ),),
                 parted=f"the macro encoding takes {' and '.join(names)} in one step; "
                 "the base never takes two actions in one step from this state",
+                reachable=s.reachability(state),
             ),
             first.name,
+            state,
         )
 
 
@@ -93,8 +95,9 @@ def _compare(
         if a_set == b_set:
             continue
         summary.differences += 1
-        s.result.differences += 1
-        if s.quota_left("transition", name):
+        s.count_difference(state)
+        quota = "transition" if s.reachability(state) else "transition (not reachable)"
+        if s.quota_left(quota, name):
             s.result.counterexamples.append(explain(s, state, name, args, a_set, b_set, m))
         if s.o.fail_fast:
             raise Stop

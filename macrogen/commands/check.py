@@ -1,8 +1,12 @@
-"""``macrogen check``: is a macro encoding equivalent to its base encoding on these instances?
+"""``macrogen check``: is a macro encoding equivalent to its base encoding?
 
-Exit status: 0 every check passed, 1 a difference was found, 2 bad input, 3 time out (before
-any difference was found). With ``--mutants``: 0 when the unmutated encoding passes and every
-valid mutant is killed, 1 when a mutant survives or the unmutated encoding fails.
+Exit status: 0 PROVED (the symbolic check proves every macro, for all instances, and the
+instances show no difference), 1 NOT EQUIVALENT (a difference on a reachable state or at the
+plan level), 2 bad input, 3 time out (not proved, no difference found before the time ran
+out), 4 EQUIVALENT ON REACHABLE STATES (not proved; no difference on the reachable states
+compared, all of them or a sample, as the text says). With ``--mutants``: 0 when the
+unmutated encoding is not NOT EQUIVALENT and every valid mutant is killed or proved
+equivalent, 1 otherwise, 3 when a run timed out.
 """
 
 from __future__ import annotations
@@ -20,6 +24,8 @@ from macrogen.check import (
     PlanCounterexample,
     check,
 )
+from macrogen.check.proof import ProofReport, ProofStatus
+from macrogen.check.report import Verdict
 from macrogen.errors import InputError
 from macrogen.mutants import OPERATORS, MutantResult, SweepResult, sweep
 
@@ -30,12 +36,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "check",
         help="check a macro encoding against its base encoding on instances",
-        description="Transition equivalence per macro (from every state met: initial states, "
-        "states along plans, a breadth-first walk of the base encoding, optionally perturbed "
-        "states, one macro step has the successors of its sequence of simple steps, argument "
-        "for argument) and plan level per instance (expanded macro plans are base plans, both "
+        description="A symbolic check per macro (its rule against the composition of its "
+        "sequence, for all instances), transition equivalence per macro on instances (from "
+        "every state met: initial states, states along plans, a breadth-first walk of the base "
+        "encoding, optionally perturbed states and states targeted at the literals that differ, "
+        "one macro step has the successors of its sequence of simple steps, argument for "
+        "argument) and plan level per instance (expanded macro plans are base plans, both "
         "agree on solvability within the bound, optimal lengths side by side). Exit status: "
-        "0 equivalent on what was explored, 1 a difference, 2 bad input, 3 time out.",
+        "0 PROVED, 1 NOT EQUIVALENT, 2 bad input, 3 time out, 4 EQUIVALENT ON REACHABLE "
+        "STATES (not proved).",
     )
     p.add_argument("base", help="the base encoding (one-shot)")
     p.add_argument("macro", help="the macro encoding (one-shot)")
@@ -53,7 +62,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "is the macro action's, its head gives the argument order); default: the macro "
         "encoding's %%@macro directives",
     )
-    p.add_argument("--depth", type=int, default=2, metavar="K", help="walk depth (default 2)")
+    p.add_argument(
+        "--depth",
+        default="2",
+        metavar="K|all",
+        help="walk depth (default 2); 'all': walk until no state is new or --states are met, "
+        "which compares every reachable state when there are at most that many",
+    )
     p.add_argument(
         "--states",
         type=int,
@@ -67,6 +82,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=0,
         metavar="M",
         help="also M states one fluent atom away from the explored ones, per instance (default 0)",
+    )
+    p.add_argument(
+        "--targets",
+        type=int,
+        default=20,
+        metavar="N",
+        help="also up to N states per literal that the symbolic check finds different, made "
+        "from the explored ones so that the literal differs (default 20)",
     )
     p.add_argument(
         "--plans",
@@ -111,8 +134,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=run)
 
 
+def _depth(text: str) -> int | None:
+    if text == "all":
+        return None
+    try:
+        depth = int(text)
+    except ValueError:
+        raise InputError(f"--depth takes a number or 'all', not '{text}'") from None
+    if depth < 0:
+        raise InputError("--depth must not be negative")
+    return depth
+
+
 def _options(args: argparse.Namespace) -> dict[str, Any]:
-    for name in ("depth", "states", "perturb", "plans"):
+    depth = _depth(args.depth)
+    for name in ("states", "perturb", "targets", "plans"):
         if getattr(args, name) < 0:
             raise InputError(f"--{name} must not be negative")
     if args.jobs < 1:
@@ -123,9 +159,10 @@ def _options(args: argparse.Namespace) -> dict[str, Any]:
         raise InputError("--timeout must be positive")
     return {
         "spec": args.spec,
-        "depth": args.depth,
+        "depth": depth,
         "max_states": args.states,
         "perturb": args.perturb,
+        "targets": args.targets,
         "plans": args.plans,
         "max_horizon": args.max_horizon,
         "timeout": args.timeout,
@@ -195,7 +232,6 @@ def _short(path: str) -> str:
 
 
 def render(report: EquivalenceReport) -> str:
-    o = report.options
     lines = [
         f"macrogen check: {', '.join(report.macro)} against {', '.join(report.base)}, "
         f"{len(report.instances)} instance{'s' if len(report.instances) != 1 else ''}",
@@ -204,32 +240,9 @@ def render(report: EquivalenceReport) -> str:
     ]
     for m in report.macros:
         lines.append(f"  {m.text()}   [{m.source}]")
-    lines += [
-        "",
-        f"transition equivalence (states: initial, along plans, walk of depth {o.depth} "
-        f"(at most {o.max_states}), {o.perturb} perturbed):",
-    ]
-    rows = [["action", "kind", "states", "transitions", "differences"]]
-    for s in report.summaries:
-        rows.append([s.name, s.kind, str(s.states), str(s.transitions), str(s.differences)])
-    lines += _table(rows, {2, 3, 4})
-    lines += ["", "states per instance:"]
-    rows = [["instance", "initial", "walk", "plans", "perturbed", "compared", "status"]]
-    for r in report.instances:
-        st = r.states
-        rows.append(
-            [
-                _short(r.file),
-                str(st.get("initial", 0)),
-                str(st.get("bfs", 0)),
-                str(st.get("plans", 0)),
-                str(st.get("perturbed", 0)),
-                str(st.get("compared", 0)),
-                r.status,
-            ]
-        )
-    lines += _table(rows, {1, 2, 3, 4, 5})
-    if o.plan_level:
+    lines += _proof_lines(report.proof)
+    lines += _transition_lines(report)
+    if report.options.plan_level:
         lines += ["", "plan level (optimal lengths; macro steps, their expansion, base steps):"]
         rows = [["instance", "bound", "macro", "expanded", "base", "plans checked", "agree"]]
         for r in report.instances:
@@ -239,8 +252,59 @@ def render(report: EquivalenceReport) -> str:
         lines += ["", f"counterexamples ({report.differences} differences in all):"]
         for i, cx in enumerate(report.counterexamples, start=1):
             lines += _counterexample(i, cx)
-    lines += ["", _verdict(report), _cost(report)]
+    lines += ["", *_verdict(report), _cost(report)]
     return "\n".join(lines) + "\n"
+
+
+def _proof_lines(proof: ProofReport) -> list[str]:
+    head = "symbolic check (each macro's rule against the composition of its sequence):"
+    if proof.error is not None:
+        return ["", head, f"  not made: {proof.error}"]
+    rows = [["action", "kind", "result"]]
+    for m in proof.macros:
+        rows.append([m.name, m.kind, m.status.value.upper()])
+    lines = ["", head, *_table(rows, set())]
+    for m in proof.macros:
+        for d in m.differences:
+            lines.append(f"  {m.name}: {d.text}")
+        for note in m.notes:
+            lines.append(f"  {m.name}: {note}")
+    if proof.program:
+        lines.append(f"  the rest of the program: {len(proof.program)} statements differ")
+        lines += [f"    {d.text}" for d in proof.program]
+    else:
+        lines.append("  the rest of the program: the base's")
+    return lines
+
+
+def _transition_lines(report: EquivalenceReport) -> list[str]:
+    o = report.options
+    depth = "unbounded depth" if o.depth is None else f"depth {o.depth}"
+    lines = [
+        "",
+        f"transition equivalence (states: initial, along plans, walk of {depth} "
+        f"(at most {o.max_states}), {o.perturb} perturbed, targeted at differing literals):",
+    ]
+    rows = [["action", "kind", "states", "transitions", "differences"]]
+    for s in report.summaries:
+        rows.append([s.name, s.kind, str(s.states), str(s.transitions), str(s.differences)])
+    lines += _table(rows, {2, 3, 4})
+    lines += ["", "states per instance (reachable: compared / all, when the walk met them all):"]
+    rows = [
+        ["instance", "initial", "walk", "plans", "perturbed", "targeted", "reachable", "status"]
+    ]
+    for r in report.instances:
+        st, cov = r.states, r.coverage
+        total = "?" if cov.reachable is None else str(cov.reachable)
+        rows.append(
+            [
+                _short(r.file),
+                *(str(st.get(k, 0)) for k in ("initial", "bfs", "plans", "perturbed", "targeted")),
+                f"{cov.visited}/{total}",
+                r.status,
+            ]
+        )
+    return lines + _table(rows, {1, 2, 3, 4, 5, 6})
 
 
 def _plan_row(r: InstanceResult) -> list[str]:
@@ -286,6 +350,9 @@ def _counterexample(i: int, cx: Counterexample) -> list[str]:
     out = [f"  {i}. {cx.kind}: {head} on {_short(cx.instance)} ({cx.origin})"]
     if cx.state:
         out.append(f"     state: {' '.join(cx.state)}")
+    if cx.reachable is not True:
+        known = "not reachable" if cx.reachable is False else "not known to be reachable"
+        out.append(f"     (a state {known} from the initial states)")
     if cx.only_macro:
         for c in cx.only_macro:
             out.append(f"     only the macro reaches:    {_atoms(c)}")
@@ -300,15 +367,62 @@ def _counterexample(i: int, cx: Counterexample) -> list[str]:
     return out
 
 
-def _verdict(report: EquivalenceReport) -> str:
-    if report.status == "different":
-        return (
-            f"NOT EQUIVALENT: {report.differences} difference"
-            f"{'s' if report.differences != 1 else ''}"
+def _coverage(report: EquivalenceReport) -> str:
+    visited = sum(r.coverage.visited for r in report.instances)
+    n = len(report.instances)
+    of = f"{n} instance{'s' if n != 1 else ''}"
+    if report.exhaustive:
+        return f"exhaustive: every one of the {visited} reachable states of {of}"
+    stops = sorted({r.coverage.stopped for r in report.instances if not r.coverage.exhaustive})
+    return (
+        f"sampled: {visited} reachable states of {of}, not all of them (the walk stopped at "
+        f"{' / '.join('its ' + s if s != 'closed' else 'a difference' for s in stops)})"
+    )
+
+
+def _verdict(report: EquivalenceReport) -> list[str]:
+    v, proof = report.verdict, report.proof
+    diffs, far = report.differences, report.unreachable
+    if v is Verdict.NOT_EQUIVALENT:
+        near = diffs - far
+        out = [f"NOT EQUIVALENT: {near} difference{'s' if near != 1 else ''} on reachable states"]
+        if far:
+            out[0] += f" or plans, {far} more on states not known to be reachable"
+    elif v is Verdict.PROVED:
+        out = [
+            "PROVED: every macro is the composition of its sequence, on every state of every "
+            f"instance (symbolic check); the instances agree ({_coverage(report)})"
+        ]
+    elif v is Verdict.TIMEOUT:
+        out = ["TIME OUT before every check ran (no difference found so far; not proved)"]
+    else:
+        out = [f"EQUIVALENT ON REACHABLE STATES ({_coverage(report)}): no difference there"]
+    if v is not Verdict.PROVED:
+        out += _not_proved(proof, far, report)
+    if report.contradiction:
+        out.append(
+            "warning: the symbolic check proves what a state shows false: the parser's or "
+            "the composer's reading of an encoding is wrong (please report it)"
         )
-    if report.status == "timeout":
-        return "TIME OUT before every check ran (no difference found so far)"
-    return "EQUIVALENT on the states and plans explored (not a proof for all instances)"
+    return out
+
+
+def _not_proved(proof: ProofReport, far: int, report: EquivalenceReport) -> list[str]:
+    if proof.status is ProofStatus.PROVED:
+        return []
+    if proof.status is ProofStatus.UNDECIDED:
+        why = proof.error or "; ".join(n for m in proof.macros for n in m.notes)
+        return [f"not proved: the symbolic check could not decide ({why})"]
+    n = len(proof.differences())
+    line = f"not proved: the rules differ from the composition ({n} literal{'s' if n != 1 else ''}"
+    line += " above)"
+    if far:
+        first = next(
+            (i for i, cx in enumerate(report.counterexamples, 1) if cx.reachable is not True), 0
+        )
+        example = f", e.g. counterexample {first}" if first else ""
+        line += f"; states not known to be reachable show it ({far} differences{example})"
+    return [line]
 
 
 def _cost(report: EquivalenceReport) -> str:
@@ -329,22 +443,36 @@ def _cost(report: EquivalenceReport) -> str:
 
 
 def render_sweep(result: SweepResult) -> str:
+    o = result.original
     lines = [
-        f"unmutated encoding: {result.original.status.upper()}"
-        f" ({result.original.differences} differences)",
+        f"unmutated encoding: {o.verdict.value} ({o.differences} differences)",
         "",
     ]
-    rows = [["#", "operator", "macro", "site", "result", "killed by"]]
+    rows = [["#", "operator", "macro", "site", "result", "symbolic", "killed by"]]
     for r in result.results:
         rows.append(_mutant_row(r))
     lines += _table(rows, {0})
-    lines += ["", "kill rate by operator (killed / valid; stillborn mutants do not ground):"]
-    rows = [["operator", "killed", "valid", "stillborn"]]
-    for op, (k, v, s) in result.by_operator().items():
-        rows.append([op, str(k), str(v), str(s)])
-    lines += _table(rows, {1, 2, 3})
+    lines += [
+        "",
+        "by operator (killed by the symbolic check / by the instances / by either; proved: "
+        "equivalent, so no check can kill it; stillborn mutants do not ground):",
+    ]
+    rows = [["operator", "valid", "symbolic", "instances", "killed", "proved", "surviving"]]
+    rows[0].append("stillborn")
+    for op, c in result.by_operator().items():
+        counts = (c.valid, c.symbolic, c.instances, c.killed, c.proved, c.survived, c.stillborn)
+        rows.append([op, *map(str, counts)])
+    lines += _table(rows, {1, 2, 3, 4, 5, 6, 7})
+    proved = [r for r in result.results if r.status == "proved"]
+    if proved:
+        lines += ["", "proved equivalent by the symbolic check (survivors that no check can kill):"]
+        lines += [f"  {r.mutant.index}. {r.mutant.macro}: {r.mutant.site}" for r in proved]
     survivors = [str(r.mutant.index) for r in result.results if r.status == "survived"]
-    rate = f"kill rate: {len(result.killed)}/{len(result.valid)} = {100 * result.kill_rate:.1f}%"
+    killable = len(result.valid) - len(proved)
+    rate = (
+        f"kill rate: {len(result.killed)}/{killable} = {100 * result.kill_rate:.1f}% of the "
+        f"valid mutants not proved equivalent"
+    )
     if survivors:
         rate += f"; survivors: {', '.join(survivors)}"
     lines += ["", rate]
@@ -353,7 +481,7 @@ def render_sweep(result: SweepResult) -> str:
 
 def _mutant_row(r: MutantResult) -> list[str]:
     m = r.mutant
-    by = r.killed_by if r.status == "killed" else ""
+    by = r.killed_by if r.by_instances else r.by_symbolic if r.status == "killed" else ""
     if r.status == "stillborn":
         by = r.killed_by.splitlines()[0][:60]
-    return [str(m.index), m.operator, m.macro, m.site, r.status, by]
+    return [str(m.index), m.operator, m.macro, m.site, r.status, r.symbolic, by]

@@ -1,0 +1,383 @@
+"""Tests of the symbolic check and the three verdicts (macrogen.check.proof, entail, names,
+the exhaustive walk)."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from macrogen.asp import parse_program
+from macrogen.check import check
+from macrogen.check.entail import entails, static_rules
+from macrogen.check.macromaps import macro_maps
+from macrogen.check.names import infer_sequence
+from macrogen.check.proof import ProofReport, ProofStatus, prove
+from macrogen.check.report import Verdict
+from macrogen.domains.articulated import initial_state, read_instance, successors
+from macrogen.errors import MacrogenError, SpecError
+from macrogen.model import Atom, BodyLit, Cmp, Domain, Lit, Var
+from macrogen.mutants import mutants
+from macrogen.parse import load_domain, read_domain_text
+from macrogen.pipeline import compile_macros
+from macrogen.spec import macro_directives
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = ROOT / "tests" / "data" / "check"
+SAES = str(ROOT / "encodings" / "base" / "saes.lp")
+MAES = str(ROOT / "encodings" / "generated" / "maes.lp")
+THREE = str(DATA / "three_links.lp")
+CORPUS = DATA / "corpus"
+STUDY = ROOT.parent / "shared" / "study" / "encodings"
+SIMPLE = ["move_link_to_central", "take_links_to_move", "changeAngle", "release_links"]
+TAKE_RULE = (
+    "{ take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T) } :- connected(J,L1), connected(J,L2), "
+    "L1 != L2, gripper(G1), gripper(G2), G1 != G2, next_angle(A1,A2), time(T), T < timemax, "
+    "in_centre(J,T), free(G1,T), free(G2,T), hasAngle(L1,A2,T), not in_hand(L1,T), "
+    "not in_hand(L2,T)."
+)
+
+
+def _prove_text(base: Domain, text: str, name: str = "macros.lp") -> ProofReport:
+    """The symbolic check of a macro encoding given as text (its %@macro directives, else
+    the sequences its macros' names say)."""
+    macro = read_domain_text(text, name)
+    base_actions = {a.name: a.arity for a in base.actions}
+    actions = {a.name: a.arity for a in macro.actions}
+    from macrogen.asp import parse_sources
+
+    directives = macro_directives(parse_sources([(name, text)]))
+    maps = macro_maps(base, base_actions, actions, directives, None, macro)
+    kept = [a for a in base_actions if actions.get(a) == base_actions[a]]
+    return prove(base, macro, maps, kept)
+
+
+@pytest.fixture(scope="module")
+def saes() -> Domain:
+    return load_domain([SAES])
+
+
+# ---------------------------------------------------------------------------------------------
+# PROVED
+
+
+def test_the_published_macros_over_saes_are_proved(saes: Domain) -> None:
+    report = _prove_text(saes, Path(MAES).read_text())
+    assert report.status is ProofStatus.PROVED and not report.program
+    assert [(m.name, m.kind, m.status) for m in report.macros] == [
+        ("linkToCentralTake", "macro", ProofStatus.PROVED),
+        ("changeAngle_release", "macro", ProofStatus.PROVED),
+        ("take_changeAngle_release", "macro", ProofStatus.PROVED),
+        *((a, "kept", ProofStatus.PROVED) for a in SIMPLE),
+    ]
+
+
+def test_sequences_inferred_from_the_macros_names_are_proved(saes: Domain) -> None:
+    """maes.lp without its %@macro directives: a hand-written encoding of the published
+    macros; their names say their sequences, the composer the bindings."""
+    text = "\n".join(ln for ln in Path(MAES).read_text().splitlines() if "%@macro" not in ln)
+    report = _prove_text(saes, text)
+    assert report.status is ProofStatus.PROVED
+
+
+def test_every_mutant_is_not_proved_or_equivalent(saes: Domain) -> None:
+    """The done-criterion of the checker: no mutant is PROVED unless it is equivalent (the
+    four that change nothing; tests/test_check.py shows that no instance check, with
+    perturbation, tells them apart)."""
+    proved = []
+    for m in mutants(MAES):
+        report = _prove_text(saes, m.text, f"mutant_{m.index}.lp")
+        assert report.status is not ProofStatus.UNDECIDED, m.site
+        if report.status is ProofStatus.PROVED:
+            proved.append(m.site)
+        else:
+            texts = [d.text for d in report.differences()]
+            assert texts and all(t.startswith("the macro ") for t in texts), texts
+    assert sorted(proved) == [
+        "drop 'not take_changeAngle_release(L,_,_,_,_,_,_,T)' from the frame of in_hand/2",
+        "drop 'not take_changeAngle_release(_,L,_,_,_,_,_,T)' from the frame of in_hand/2",
+        "drop the effect 'free(G1,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).'",
+        "drop the effect 'free(G2,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).'",
+    ]
+
+
+@pytest.mark.parametrize(
+    ("encoding", "spec"),
+    [("gripper_exceptions", "gripper"), ("lift_aggregate", "lift"), ("blocks_strongneg", "blocks")],
+)
+def test_composed_corpus_macros_are_proved(encoding: str, spec: str) -> None:
+    base = str(CORPUS / f"{encoding}.lp")
+    text = compile_macros(base, str(CORPUS / f"{spec}.macros")).text()
+    report = _prove_text(load_domain([base]), text)
+    assert report.status is ProofStatus.PROVED, [d.text for d in report.differences()]
+
+
+# ---------------------------------------------------------------------------------------------
+# differences, named
+
+
+def test_a_macro_that_escapes_a_concurrency_aggregate_is_not_proved() -> None:
+    base = str(CORPUS / "gripper_exceptions.lp")
+    text = compile_macros(base, str(CORPUS / "gripper.macros")).text()
+    assert text.count("; pgd(_,_,_,_,T) }") == 1
+    report = _prove_text(load_domain([base]), text.replace("; pgd(_,_,_,_,T) }", "}"))
+    assert report.status is ProofStatus.NOT_PROVED
+    (d,) = report.program
+    assert "counts the steps of pgd but not pgd" in d.text
+
+
+def test_a_changed_static_rule_is_not_proved(saes: Domain) -> None:
+    text = Path(MAES).read_text()
+    old = "far_side(L,L1,L2) :- connected(J,L1), connected(J,L2), L1 > L2, link(L), L > L1."
+    assert text.count(old) == 1
+    report = _prove_text(saes, text.replace(old, old.replace("L > L1", "L >= L1")))
+    assert report.status is ProofStatus.NOT_PROVED
+    assert [d.side for d in report.program] == ["lacks", "has"]
+    assert "L > L1" in report.program[0].text and "L >= L1" in report.program[1].text
+
+
+def test_static_conditions_equal_by_entailment(tmp_path: Path) -> None:
+    """A hand-written macro with a redundant static condition (implied through a static rule
+    of the encoding) is its composition: clingo decides the entailment."""
+    rule = "linked(J,L) :- connected(J,L).\n"
+    base = tmp_path / "saes_linked.lp"
+    base.write_text(rule + Path(SAES).read_text())
+    text = Path(MAES).read_text()
+    assert text.count(TAKE_RULE) == 1
+    extra = TAKE_RULE.replace(
+        "connected(J,L2), L1 != L2", "connected(J,L2), linked(J,L1), L1 != L2"
+    )
+    report = _prove_text(load_domain([str(base)]), rule + text.replace(TAKE_RULE, extra))
+    proof = report.of("take_changeAngle_release")
+    assert proof is not None and proof.status is ProofStatus.PROVED
+    assert proof.notes == ("static conditions equal by entailment (clingo)",)
+
+
+# ---------------------------------------------------------------------------------------------
+# EQUIVALENT ON REACHABLE STATES, exhaustive
+
+
+def _reachable(instance: str) -> int:
+    """The number of reachable states, by the domain's Python simulator (no clingo)."""
+    inst = read_instance(instance)
+    seen = {initial_state(inst)}
+    frontier = list(seen)
+    while frontier:
+        frontier = [s2 for s in frontier for _, _, s2 in successors(inst, s) if s2 not in seen]
+        frontier = list(dict.fromkeys(frontier))
+        seen.update(frontier)
+    return len(seen)
+
+
+def test_dropped_free_mutant_is_equivalent_on_reachable_states(tmp_path: Path) -> None:
+    """take_changeAngle_release without free(G1), free(G2): not the composition of its steps,
+    but no reachable state tells (the grippers are free exactly when nothing is in hand); a
+    state targeted at the missing literal does."""
+    text = Path(MAES).read_text()
+    mutant = tmp_path / "dropped_free.lp"
+    mutant.write_text(text.replace(TAKE_RULE, TAKE_RULE.replace(" free(G1,T), free(G2,T),", "")))
+    report = check(SAES, str(mutant), [THREE], depth=None, max_states=1000, plan_level=False)
+    assert report.verdict is Verdict.REACHABLE and report.exit_status == 4
+    assert report.exhaustive and report.status == "equivalent"
+    cov = report.instances[0].coverage
+    assert cov.visited == cov.reachable == _reachable(THREE) == 384
+    proof = report.proof.of("take_changeAngle_release")
+    assert proof is not None and proof.status is ProofStatus.NOT_PROVED
+    texts = [d.text for d in proof.differences]
+    for g in ("G1", "G2"):
+        assert f"the macro lacks the precondition free({g}) of take_links_to_move (step 1)" in texts
+    assert report.differences == report.unreachable > 0
+    witness = report.counterexamples[0]
+    assert witness.reachable is False and witness.origin.startswith("targeted at 'free(G")
+    assert "free(0) does not hold" in witness.parted or "free(1) does not hold" in witness.parted
+
+
+def test_the_budget_makes_a_sample_and_says_so() -> None:
+    report = check(SAES, MAES, [THREE], depth=None, max_states=50, plan_level=False)
+    cov = report.instances[0].coverage
+    assert cov.stopped == "budget" and cov.reachable is None and cov.visited == 51
+    assert not report.exhaustive and report.verdict is Verdict.PROVED
+
+
+# ---------------------------------------------------------------------------------------------
+# sequences from names
+
+
+ACTIONS = ["move_link_to_central", "take_links_to_move", "changeAngle", "release_links"]
+
+
+@pytest.mark.parametrize(
+    ("name", "sequence"),
+    [
+        ("take_changeAngle_release", ["take_links_to_move", "changeAngle", "release_links"]),
+        ("linkToCentralTake", ["move_link_to_central", "take_links_to_move"]),
+        ("changeAngle_release", ["changeAngle", "release_links"]),
+        ("changeAngle_changeAngle", ["changeAngle", "changeAngle"]),
+    ],
+)
+def test_sequences_from_names(name: str, sequence: list[str]) -> None:
+    assert infer_sequence(name, ACTIONS) == sequence
+
+
+@pytest.mark.parametrize(
+    ("name", "why"),
+    [
+        ("linkToCentral_Grasp", "'grasp' matches no action of the base"),
+        ("to_release", "'to' matches several actions (move_link_to_central, take_links_to_move)"),
+        ("changeAngle", "it names one action only"),
+    ],
+)
+def test_names_that_say_no_sequence(name: str, why: str) -> None:
+    with pytest.raises(SpecError, match=why.replace("(", r"\(").replace(")", r"\)")):
+        infer_sequence(name, ACTIONS)
+
+
+# ---------------------------------------------------------------------------------------------
+# entailment: sound on every instance (brute force over small fact bases)
+
+RULES = "r(X,Y) :- p(X,Z), p(Z,Y).\n"
+V = ["A", "B", "C"]
+
+
+def _lits() -> st.SearchStrategy[list[BodyLit]]:
+    var = st.sampled_from(V).map(Var)
+    atom = st.one_of(
+        st.builds(lambda x, y: Lit(Atom("p", (x, y))), var, var),
+        st.builds(lambda x, y: Lit(Atom("r", (x, y))), var, var),
+        st.builds(lambda x: Lit(Atom("q", (x,))), var),
+        st.builds(lambda x, y: Cmp("!=", x, y), var, var),
+    )
+    return st.lists(atom, max_size=3)
+
+
+def _holds(
+    lits: list[BodyLit], facts: set[tuple[str, tuple[int, ...]]], env: dict[str, int]
+) -> bool:
+    for b in lits:
+        if isinstance(b, Cmp):
+            if env[b.left.name] == env[b.right.name]:  # type: ignore[union-attr]
+                return False
+        else:
+            assert isinstance(b, Lit)
+            key = (b.atom.pred, tuple(env[a.name] for a in b.atom.args))  # type: ignore[union-attr]
+            if key not in facts:
+                return False
+    return True
+
+
+def _closure(p: set[tuple[int, int]], q: set[int]) -> set[tuple[str, tuple[int, ...]]]:
+    facts = {("p", t) for t in p} | {("q", (x,)) for x in q}
+    facts |= {("r", (x, y)) for x, z in p for z2, y in p if z == z2}
+    return facts
+
+
+@given(
+    premise=_lits(),
+    conclusion=_lits(),
+    fixed=st.sets(st.sampled_from(V)),
+    p=st.sets(st.tuples(st.integers(0, 2), st.integers(0, 2)), max_size=6),
+    q=st.sets(st.integers(0, 2), max_size=3),
+)
+def test_entailment_is_sound(
+    premise: list[BodyLit],
+    conclusion: list[BodyLit],
+    fixed: set[str],
+    p: set[tuple[int, int]],
+    q: set[int],
+) -> None:
+    """When clingo says the premise entails the conclusion, then on this fact base every
+    value of the fixed variables that satisfies the premise (for some value of its other
+    variables) satisfies the conclusion (for some value of its own)."""
+    # the premise's and the conclusion's other variables are their own
+    conclusion = [_rename_free(b, fixed) for b in conclusion]
+    if not entails(premise, conclusion, fixed, RULES):
+        return
+    facts = _closure(p, q)
+    names = sorted(fixed | {v for b in premise for v in _vars(b)})
+    own = sorted({v for b in conclusion for v in _vars(b)} - fixed)
+    for values in itertools.product(range(3), repeat=len(names)):
+        env = dict(zip(names, values, strict=True))
+        if not _holds(premise, facts, env):
+            continue
+        assert any(
+            _holds(conclusion, facts, {**env, **dict(zip(own, more, strict=True))})
+            for more in itertools.product(range(3), repeat=len(own))
+        ), (premise, conclusion, fixed, env)
+
+
+def _vars(b: BodyLit) -> list[str]:
+    if isinstance(b, Cmp):
+        return [b.left.name, b.right.name]  # type: ignore[union-attr]
+    assert isinstance(b, Lit)
+    return [a.name for a in b.atom.args]  # type: ignore[union-attr]
+
+
+def _rename_free(b: BodyLit, fixed: set[str]) -> BodyLit:
+    def one(v: Var) -> Var:
+        return v if v.name in fixed else Var(f"{v.name}2")
+
+    if isinstance(b, Cmp):
+        return Cmp(b.op, one(b.left), one(b.right))  # type: ignore[arg-type]
+    assert isinstance(b, Lit)
+    return Lit(Atom(b.atom.pred, tuple(one(a) for a in b.atom.args)))  # type: ignore[arg-type]
+
+
+def test_entailment_through_a_rule() -> None:
+    a, b, c = Var("A"), Var("B"), Var("C")
+    chain = [Lit(Atom("p", (a, b))), Lit(Atom("p", (b, c)))]
+    assert entails(chain, [Lit(Atom("r", (a, c)))], {"A", "C"}, RULES)
+    assert not entails([Lit(Atom("r", (a, c)))], chain, {"A", "B", "C"}, RULES)
+    assert entails([*chain, Cmp("!=", a, c)], [Cmp("!=", c, a)], {"A", "C"}, RULES)
+    assert not entails(chain, [Cmp("!=", a, c)], {"A", "C"}, RULES)
+
+
+def test_static_rules_are_the_positive_ones() -> None:
+    domain = read_domain_text(
+        "t(X) :- u(X), v(X).\nw(X) :- u(X), not v(X).\nz(X) :- u(X), X > 1.\n"
+        "{ a(X,T) } :- u(X), time(T), T < n, f(X,T).\nf(X,T+1) :- a(X,T).\n"
+        "f(X,T+1) :- f(X,T), time(T), T < n.\n",
+        "enc.lp",
+    )
+    assert static_rules(domain) == "t(X) :- u(X), v(X).\n"
+
+
+# ---------------------------------------------------------------------------------------------
+# the study's own files
+
+
+@pytest.mark.skipif(not STUDY.is_dir(), reason="the study's files are not in ../shared/study")
+@pytest.mark.xfail(
+    reason="parser support for the study's files lands with issue 10", raises=MacrogenError
+)
+def test_the_studys_linkToCentral_Grasp_is_not_proved(tmp_path: Path) -> None:
+    """The study's hand-written MAES against its SAES: linkToCentral_Grasp tests
+    ``not in_centre(J1)`` on a joint that it does not centre (J2)."""
+    base_file = str(STUDY / "saes_encoding_only_single.asp")
+    macro_file = str(STUDY / "maes_encoding_only_macros.asp")
+    spec = tmp_path / "study.macros"
+    spec.write_text(
+        "macro linkToCentral_Grasp(L1,L2,J1,J2,G1,G2) =\n"
+        "    move_link_to_central(L1,J2,G1) ; take_links_to_move(L1,L2,J2,G1,G2).\n"
+        "macro changeAngle_release(L1,L2,J,G1,G2,A1,A2) =\n"
+        "    changeAngle(L1,L2,J,A1,A2,G1,G2) ; release_links(L1,L2,J,G1,G2).\n"
+        "macro grasp_changeAngle_release(L1,L2,J,A1,A2,G1,G2) =\n"
+        "    take_links_to_move(L1,L2,J,G1,G2) ; changeAngle(L1,L2,J,A1,A2,G1,G2) ;\n"
+        "    release_links(L1,L2,J,G1,G2).\n"
+    )
+    base, macro = load_domain([base_file]), load_domain([macro_file])
+    actions = {a.name: a.arity for a in macro.actions}
+    directives = macro_directives(parse_program([macro_file]))
+    base_actions = {a.name: a.arity for a in base.actions}
+    maps = macro_maps(base, base_actions, actions, directives, str(spec), macro, True)
+    report = prove(base, macro, maps, [])
+    proof = report.of("linkToCentral_Grasp")
+    assert proof is not None and proof.status is ProofStatus.NOT_PROVED
+    texts = [d.text for d in proof.differences]
+    assert any(
+        "lacks the negative precondition not in_centre(J2) of move_link_to_central" in t
+        for t in texts
+    ), texts
+    assert any("has the negative precondition not in_centre(J1)" in t for t in texts), texts
