@@ -421,7 +421,8 @@ def _not_proved(proof: ProofReport, far: int, report: EquivalenceReport) -> list
             (i for i, cx in enumerate(report.counterexamples, 1) if cx.reachable is not True), 0
         )
         example = f", e.g. counterexample {first}" if first else ""
-        line += f"; states not known to be reachable show it ({far} differences{example})"
+        which = "not reachable" if report.exhaustive else "not known to be reachable"
+        line += f"; states {which} show it ({far} differences{example})"
     return [line]
 
 
