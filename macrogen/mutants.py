@@ -43,7 +43,7 @@ from macrogen.asp import parse_sources
 from macrogen.check import Counterexample, EquivalenceReport, PlanCounterexample, check
 from macrogen.errors import InputError, MacrogenError, SourceLocation
 from macrogen.fileio import read_text
-from macrogen.model import NOT, Atom, Cmp, Lit, Rule, Statement, Sym, Var
+from macrogen.model import NOT, Atom, Cmp, Domain, Lit, Rule, Statement, Sym, Var
 from macrogen.parse import read_domain_text
 from macrogen.spec import macro_directives
 from macrogen.timing import body_atoms
@@ -200,6 +200,9 @@ class SweepResult:
 # making mutants
 
 
+Edit = tuple[str, str, Statement, str | None, str]  # operator, macro, statement, new text, site
+
+
 def mutants(path: str, macros: Sequence[str] | None = None) -> list[Mutant]:
     """Every mutant of the macro encoding at ``path``. ``macros`` names the macro actions
     (default: those of its ``%@macro`` directives)."""
@@ -211,79 +214,84 @@ def mutants(path: str, macros: Sequence[str] | None = None) -> list[Mutant]:
         )
     domain = read_domain_text(text, path)
     statements = list(domain.statements)
-    frame_preds = _preds_read_by(statements, {"frame"})
-    constraint_preds = _preds_read_by(statements, {"constraint", "concurrency", "aux"})
-    edits: list[tuple[str, str, Statement, str | None, str]] = []
+    preds = (
+        _preds_read_by(statements, {"frame"}),
+        _preds_read_by(statements, {"constraint", "concurrency", "aux"}),
+    )
+    edits: list[Edit] = []
     for s in statements:
         rule = s.rule
         if rule is None:
             continue
         owner = next((m for m in names if m in s.actions), None)
         if s.role == "frame":
-            for i, b in enumerate(rule.body):
-                if isinstance(b, Lit) and b.sign == NOT and b.atom.pred in names:
-                    new = Rule(rule.head, rule.body[:i] + rule.body[i + 1 :], rule.location)
-                    edits.append(
-                        (
-                            "drop-del",
-                            b.atom.pred,
-                            s,
-                            str(new),
-                            f"drop '{b}' from the frame of {s.fluent}",
-                        )
-                    )
-            continue
-        if owner is None:
-            continue
-        if s.role == "action":
-            for i, b in enumerate(rule.body):
-                if _is_guard(b, domain.time_pred, domain.horizon):
-                    continue
-                new = Rule(rule.head, rule.body[:i] + rule.body[i + 1 :], rule.location)
-                edits.append(("drop-pre", owner, s, str(new), f"drop '{b}' from its choice rule"))
-        elif s.role == "effect":
-            edits.append(("drop-add", owner, s, None, f"drop the effect '{_brief(rule)}'"))
-            head = rule.head
-            if isinstance(head, Atom):
-                args = head.args[:-1]
-                for i in range(len(args)):
-                    for j in range(i + 1, len(args)):
-                        if args[i] == args[j]:
-                            continue
-                        swapped = list(head.args)
-                        swapped[i], swapped[j] = swapped[j], swapped[i]
-                        new = Rule(head.with_args(swapped), rule.body, rule.location)
-                        edits.append(
-                            (
-                                "swap-args",
-                                owner,
-                                s,
-                                str(new),
-                                f"swap {args[i]} and {args[j]} in the effect '{_brief(rule)}'",
-                            )
-                        )
-        elif s.role == "delete":
-            edits.append(("drop-del", owner, s, None, f"drop the delete '{_brief(rule)}'"))
-        elif s.role == "registry" and isinstance(rule.head, Atom):
-            pred = rule.head.pred
-            if pred in frame_preds:
-                edits.append(
-                    ("drop-del", owner, s, None, f"drop the delete auxiliary '{_brief(rule)}'")
-                )
-            elif pred in constraint_preds:
-                edits.append(
-                    ("drop-constraint", owner, s, None, f"drop the registration '{_brief(rule)}'")
-                )
-        elif s.role == "local":
-            edits.append(
-                ("drop-constraint", owner, s, None, f"drop the constraint '{_brief(rule)}'")
-            )
+            edits.extend(_frame_edits(s, rule, names))
+        elif owner is not None:
+            edits.extend(_own_edits(s, rule, owner, domain, preds))
     out: list[Mutant] = []
     for k, (op, macro, s, edited, site) in enumerate(edits, start=1):
         start = _offset(text, s)
         replacement = edited if edited is not None else f"% (mutant: dropped) {_one_line(s.text)}"
         mutated = text[:start] + replacement + text[start + len(s.text) :]
         out.append(Mutant(k, op, macro, site, s.location, mutated))
+    return out
+
+
+def _without(rule: Rule, i: int) -> str:
+    return str(Rule(rule.head, rule.body[:i] + rule.body[i + 1 :], rule.location))
+
+
+def _frame_edits(s: Statement, rule: Rule, names: Sequence[str]) -> list[Edit]:
+    """drop-del: each ``not m(..)`` exception of a frame rule that names a macro."""
+    return [
+        ("drop-del", b.atom.pred, s, _without(rule, i), f"drop '{b}' from the frame of {s.fluent}")
+        for i, b in enumerate(rule.body)
+        if isinstance(b, Lit) and b.sign == NOT and b.atom.pred in names
+    ]
+
+
+def _own_edits(
+    s: Statement, rule: Rule, owner: str, domain: Domain, preds: tuple[set[str], set[str]]
+) -> list[Edit]:
+    """The edits of a statement of the macro ``owner``, by its role."""
+    brief = _brief(rule)
+    if s.role == "action":
+        return [
+            ("drop-pre", owner, s, _without(rule, i), f"drop '{b}' from its choice rule")
+            for i, b in enumerate(rule.body)
+            if not _is_guard(b, domain.time_pred, domain.horizon)
+        ]
+    if s.role == "effect":
+        return [("drop-add", owner, s, None, f"drop the effect '{brief}'"), *_swaps(s, rule, owner)]
+    if s.role == "delete":
+        return [("drop-del", owner, s, None, f"drop the delete '{brief}'")]
+    if s.role == "registry" and isinstance(rule.head, Atom):
+        frame_preds, constraint_preds = preds
+        if rule.head.pred in frame_preds:
+            return [("drop-del", owner, s, None, f"drop the delete auxiliary '{brief}'")]
+        if rule.head.pred in constraint_preds:
+            return [("drop-constraint", owner, s, None, f"drop the registration '{brief}'")]
+    if s.role == "local":
+        return [("drop-constraint", owner, s, None, f"drop the constraint '{brief}'")]
+    return []
+
+
+def _swaps(s: Statement, rule: Rule, owner: str) -> list[Edit]:
+    """swap-args: two different arguments (time excluded) of an effect rule's head."""
+    head = rule.head
+    if not isinstance(head, Atom):
+        return []
+    out: list[Edit] = []
+    args = head.args[:-1]
+    for i in range(len(args)):
+        for j in range(i + 1, len(args)):
+            if args[i] == args[j]:
+                continue
+            swapped = list(head.args)
+            swapped[i], swapped[j] = swapped[j], swapped[i]
+            new = Rule(head.with_args(swapped), rule.body, rule.location)
+            site = f"swap {args[i]} and {args[j]} in the effect '{_brief(rule)}'"
+            out.append(("swap-args", owner, s, str(new), site))
     return out
 
 

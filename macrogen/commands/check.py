@@ -60,8 +60,15 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="SPEC",
         help="the macro spec saying which sequence each macro stands for (a spec macro's name "
         "is the macro action's, its head gives the argument order); default: the macro "
-        "encoding's %%@macro directives",
+        "encoding's %%@macro directives, else the sequence a macro's name says",
     )
+    _exploration(p)
+    _limits_and_output(p)
+    p.set_defaults(run=run)
+
+
+def _exploration(p: argparse.ArgumentParser) -> None:
+    """What the instance checks explore."""
     p.add_argument(
         "--depth",
         default="2",
@@ -106,6 +113,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="the plan level's bound (default: the instance's horizon constant, else 16)",
     )
     p.add_argument("--no-plan-level", action="store_true", help="transitions only")
+
+
+def _limits_and_output(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--timeout", type=float, default=None, metavar="S", help="seconds for the whole check"
     )
@@ -131,7 +141,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         help=f"mutation operators with --mutants (default {','.join(OPERATORS)})",
     )
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
-    p.set_defaults(run=run)
 
 
 def _depth(text: str) -> int | None:
