@@ -5,8 +5,8 @@ what it is for.
 >>> sorted({m.operator for m in ms})                                # doctest: +SKIP
 ['drop-add', 'drop-constraint', 'drop-del', 'drop-pre', 'swap-args']
 >>> result = sweep("saes.lp", "maes.lp", ["inst.lp"], perturb=30)   # doctest: +SKIP
->>> result.kill_rate                                                # doctest: +SKIP
-1.0
+>>> result.kill_rate, len(result.proved)                            # doctest: +SKIP
+(1.0, 4)
 
 The mutants work on the encoding's structure (the parser's roles of its statements), one
 mutant per (operator, site), each changing one statement of one macro:
@@ -22,7 +22,11 @@ mutant per (operator, site), each changing one statement of one macro:
   a constraint counts the macro (``action(T, m(..)) :- m(..)`` for one action per step).
 
 A mutant that clingo cannot ground (a variable left unsafe by a dropped condition) is
-*stillborn* and left out of the kill rate.
+*stillborn* and left out of the kill rate. A mutant is *killed* by the symbolic check (its
+rule is not proved to be the composition of its sequence) or by the instances (a state or a
+plan shows a difference, reachable or not); one that the symbolic check proves is
+*equivalent* (it differs in a literal that changes nothing, such as the delete of an atom
+that the macro needs false) and is left out of the kill rate too.
 """
 
 from __future__ import annotations
@@ -36,15 +40,23 @@ from pathlib import Path
 from typing import Any
 
 from macrogen.asp import parse_sources
-from macrogen.check import EquivalenceReport, check
+from macrogen.check import Counterexample, EquivalenceReport, PlanCounterexample, check
 from macrogen.errors import InputError, MacrogenError, SourceLocation
 from macrogen.fileio import read_text
-from macrogen.model import NOT, Atom, Cmp, Lit, Rule, Statement, Sym, Var
+from macrogen.model import NOT, Atom, Cmp, Domain, Lit, Rule, Statement, Sym, Var
 from macrogen.parse import read_domain_text
 from macrogen.spec import macro_directives
 from macrogen.timing import body_atoms
 
-__all__ = ["OPERATORS", "Mutant", "MutantResult", "SweepResult", "mutants", "sweep"]
+__all__ = [
+    "OPERATORS",
+    "Mutant",
+    "MutantResult",
+    "OperatorCounts",
+    "SweepResult",
+    "mutants",
+    "sweep",
+]
 
 OPERATORS = ("drop-pre", "drop-del", "drop-add", "swap-args", "drop-constraint")
 
@@ -63,14 +75,20 @@ class Mutant:
 
 @dataclass(frozen=True)
 class MutantResult:
-    """``status``: ``killed`` (the check found a difference), ``survived``, ``stillborn``
-    (the mutant is not a valid encoding) or ``timeout``; ``killed_by`` names the check, the
-    macro and the state of the first difference."""
+    """``status``: ``killed`` (the symbolic check does not prove it, or the instances show a
+    difference), ``proved`` (the symbolic check proves it equivalent: no check can kill
+    it), ``survived`` (neither), ``stillborn`` (the mutant is not a valid encoding) or
+    ``timeout``. ``symbolic`` is the symbolic check's status and ``by_symbolic`` its first
+    difference; ``by_instances`` says whether the instances showed a difference, and
+    ``killed_by`` names the check, the macro and the state of the first."""
 
     mutant: Mutant
     status: str
     killed_by: str = ""
     seconds: float = 0.0
+    symbolic: str = ""
+    by_symbolic: str = ""
+    by_instances: bool = False
 
     def to_json(self) -> dict[str, Any]:
         m = self.mutant
@@ -81,9 +99,29 @@ class MutantResult:
             "site": m.site,
             "line": m.location.line,
             "status": self.status,
+            "symbolic": self.symbolic,
+            "by_symbolic": self.by_symbolic,
+            "by_instances": self.by_instances,
             "killed_by": self.killed_by,
             "seconds": round(self.seconds, 3),
         }
+
+
+@dataclass(frozen=True)
+class OperatorCounts:
+    """The mutants of one operator: ``valid`` (not stillborn), killed by the symbolic check,
+    by the instances, by either (``killed``), proved equivalent, surviving."""
+
+    valid: int
+    stillborn: int
+    symbolic: int
+    instances: int
+    killed: int
+    proved: int
+    survived: int
+
+    def to_json(self) -> dict[str, int]:
+        return dict(self.__dict__)
 
 
 @dataclass(frozen=True)
@@ -100,26 +138,39 @@ class SweepResult:
         return [r for r in self.results if r.status == "killed"]
 
     @property
-    def kill_rate(self) -> float:
-        valid = self.valid
-        return len(self.killed) / len(valid) if valid else 1.0
+    def proved(self) -> list[MutantResult]:
+        """The mutants that the symbolic check proves equivalent to their macro's sequence."""
+        return [r for r in self.results if r.status == "proved"]
 
-    def by_operator(self) -> dict[str, tuple[int, int, int]]:
-        """operator -> (killed, valid, stillborn)."""
-        out: dict[str, tuple[int, int, int]] = {}
+    @property
+    def kill_rate(self) -> float:
+        """Killed mutants among the valid ones that are not proved equivalent."""
+        killable = len(self.valid) - len(self.proved)
+        return len(self.killed) / killable if killable else 1.0
+
+    def by_operator(self) -> dict[str, OperatorCounts]:
+        out: dict[str, OperatorCounts] = {}
         for op in OPERATORS:
             rs = [r for r in self.results if r.mutant.operator == op]
             if not rs:
                 continue
-            killed = sum(r.status == "killed" for r in rs)
             stillborn = sum(r.status == "stillborn" for r in rs)
-            out[op] = (killed, len(rs) - stillborn, stillborn)
+            out[op] = OperatorCounts(
+                len(rs) - stillborn,
+                stillborn,
+                sum(r.symbolic == "not proved" for r in rs),
+                sum(r.by_instances for r in rs),
+                sum(r.status == "killed" for r in rs),
+                sum(r.status == "proved" for r in rs),
+                sum(r.status == "survived" for r in rs),
+            )
         return out
 
     @property
     def exit_status(self) -> int:
-        """0: the original passed and every valid mutant was killed; 1: the original failed
-        or a mutant survived; 3: a run timed out before anything failed."""
+        """0: the original is not NOT EQUIVALENT and every valid mutant was killed or proved
+        equivalent; 1: the original is NOT EQUIVALENT or a mutant survived; 3: a run timed
+        out before anything failed."""
         if self.original.exit_status == 1:
             return 1
         if any(r.status == "survived" for r in self.results):
@@ -131,15 +182,14 @@ class SweepResult:
     def to_json(self) -> dict[str, Any]:
         return {
             "original": {
+                "verdict": self.original.verdict.value,
                 "status": self.original.status,
                 "exit_status": self.original.exit_status,
             },
             "mutants": [r.to_json() for r in self.results],
-            "by_operator": {
-                op: {"killed": k, "valid": v, "stillborn": s}
-                for op, (k, v, s) in self.by_operator().items()
-            },
+            "by_operator": {op: c.to_json() for op, c in self.by_operator().items()},
             "killed": len(self.killed),
+            "proved": len(self.proved),
             "valid": len(self.valid),
             "kill_rate": round(self.kill_rate, 4),
             "exit_status": self.exit_status,
@@ -148,6 +198,9 @@ class SweepResult:
 
 # ---------------------------------------------------------------------------------------------
 # making mutants
+
+
+Edit = tuple[str, str, Statement, str | None, str]  # operator, macro, statement, new text, site
 
 
 def mutants(path: str, macros: Sequence[str] | None = None) -> list[Mutant]:
@@ -161,79 +214,84 @@ def mutants(path: str, macros: Sequence[str] | None = None) -> list[Mutant]:
         )
     domain = read_domain_text(text, path)
     statements = list(domain.statements)
-    frame_preds = _preds_read_by(statements, {"frame"})
-    constraint_preds = _preds_read_by(statements, {"constraint", "concurrency", "aux"})
-    edits: list[tuple[str, str, Statement, str | None, str]] = []
+    preds = (
+        _preds_read_by(statements, {"frame"}),
+        _preds_read_by(statements, {"constraint", "concurrency", "aux"}),
+    )
+    edits: list[Edit] = []
     for s in statements:
         rule = s.rule
         if rule is None:
             continue
         owner = next((m for m in names if m in s.actions), None)
         if s.role == "frame":
-            for i, b in enumerate(rule.body):
-                if isinstance(b, Lit) and b.sign == NOT and b.atom.pred in names:
-                    new = Rule(rule.head, rule.body[:i] + rule.body[i + 1 :], rule.location)
-                    edits.append(
-                        (
-                            "drop-del",
-                            b.atom.pred,
-                            s,
-                            str(new),
-                            f"drop '{b}' from the frame of {s.fluent}",
-                        )
-                    )
-            continue
-        if owner is None:
-            continue
-        if s.role == "action":
-            for i, b in enumerate(rule.body):
-                if _is_guard(b, domain.time_pred, domain.horizon):
-                    continue
-                new = Rule(rule.head, rule.body[:i] + rule.body[i + 1 :], rule.location)
-                edits.append(("drop-pre", owner, s, str(new), f"drop '{b}' from its choice rule"))
-        elif s.role == "effect":
-            edits.append(("drop-add", owner, s, None, f"drop the effect '{_brief(rule)}'"))
-            head = rule.head
-            if isinstance(head, Atom):
-                args = head.args[:-1]
-                for i in range(len(args)):
-                    for j in range(i + 1, len(args)):
-                        if args[i] == args[j]:
-                            continue
-                        swapped = list(head.args)
-                        swapped[i], swapped[j] = swapped[j], swapped[i]
-                        new = Rule(head.with_args(swapped), rule.body, rule.location)
-                        edits.append(
-                            (
-                                "swap-args",
-                                owner,
-                                s,
-                                str(new),
-                                f"swap {args[i]} and {args[j]} in the effect '{_brief(rule)}'",
-                            )
-                        )
-        elif s.role == "delete":
-            edits.append(("drop-del", owner, s, None, f"drop the delete '{_brief(rule)}'"))
-        elif s.role == "registry" and isinstance(rule.head, Atom):
-            pred = rule.head.pred
-            if pred in frame_preds:
-                edits.append(
-                    ("drop-del", owner, s, None, f"drop the delete auxiliary '{_brief(rule)}'")
-                )
-            elif pred in constraint_preds:
-                edits.append(
-                    ("drop-constraint", owner, s, None, f"drop the registration '{_brief(rule)}'")
-                )
-        elif s.role == "local":
-            edits.append(
-                ("drop-constraint", owner, s, None, f"drop the constraint '{_brief(rule)}'")
-            )
+            edits.extend(_frame_edits(s, rule, names))
+        elif owner is not None:
+            edits.extend(_own_edits(s, rule, owner, domain, preds))
     out: list[Mutant] = []
-    for k, (op, macro, s, new, site) in enumerate(edits, start=1):
+    for k, (op, macro, s, edited, site) in enumerate(edits, start=1):
         start = _offset(text, s)
-        replacement = new if new is not None else f"% (mutant: dropped) {_one_line(s.text)}"
+        replacement = edited if edited is not None else f"% (mutant: dropped) {_one_line(s.text)}"
         mutated = text[:start] + replacement + text[start + len(s.text) :]
         out.append(Mutant(k, op, macro, site, s.location, mutated))
+    return out
+
+
+def _without(rule: Rule, i: int) -> str:
+    return str(Rule(rule.head, rule.body[:i] + rule.body[i + 1 :], rule.location))
+
+
+def _frame_edits(s: Statement, rule: Rule, names: Sequence[str]) -> list[Edit]:
+    """drop-del: each ``not m(..)`` exception of a frame rule that names a macro."""
+    return [
+        ("drop-del", b.atom.pred, s, _without(rule, i), f"drop '{b}' from the frame of {s.fluent}")
+        for i, b in enumerate(rule.body)
+        if isinstance(b, Lit) and b.sign == NOT and b.atom.pred in names
+    ]
+
+
+def _own_edits(
+    s: Statement, rule: Rule, owner: str, domain: Domain, preds: tuple[set[str], set[str]]
+) -> list[Edit]:
+    """The edits of a statement of the macro ``owner``, by its role."""
+    brief = _brief(rule)
+    if s.role == "action":
+        return [
+            ("drop-pre", owner, s, _without(rule, i), f"drop '{b}' from its choice rule")
+            for i, b in enumerate(rule.body)
+            if not _is_guard(b, domain.time_pred, domain.horizon)
+        ]
+    if s.role == "effect":
+        return [("drop-add", owner, s, None, f"drop the effect '{brief}'"), *_swaps(s, rule, owner)]
+    if s.role == "delete":
+        return [("drop-del", owner, s, None, f"drop the delete '{brief}'")]
+    if s.role == "registry" and isinstance(rule.head, Atom):
+        frame_preds, constraint_preds = preds
+        if rule.head.pred in frame_preds:
+            return [("drop-del", owner, s, None, f"drop the delete auxiliary '{brief}'")]
+        if rule.head.pred in constraint_preds:
+            return [("drop-constraint", owner, s, None, f"drop the registration '{brief}'")]
+    if s.role == "local":
+        return [("drop-constraint", owner, s, None, f"drop the constraint '{brief}'")]
+    return []
+
+
+def _swaps(s: Statement, rule: Rule, owner: str) -> list[Edit]:
+    """swap-args: two different arguments (time excluded) of an effect rule's head."""
+    head = rule.head
+    if not isinstance(head, Atom):
+        return []
+    out: list[Edit] = []
+    args = head.args[:-1]
+    for i in range(len(args)):
+        for j in range(i + 1, len(args)):
+            if args[i] == args[j]:
+                continue
+            swapped = list(head.args)
+            swapped[i], swapped[j] = swapped[j], swapped[i]
+            new = Rule(head.with_args(swapped), rule.body, rule.location)
+            site = f"swap {args[i]} and {args[j]} in the effect '{_brief(rule)}'"
+            out.append(("swap-args", owner, s, str(new), site))
     return out
 
 
@@ -301,21 +359,29 @@ def _run_mutant(
     except MacrogenError as err:
         return MutantResult(mutant, "stillborn", str(err), time.monotonic() - t0)
     seconds = time.monotonic() - t0
-    if report.status == "different":
-        cx = report.counterexamples[0] if report.counterexamples else None
-        by = "a difference" if cx is None else _killed_by(cx)
-        return MutantResult(mutant, "killed", by, seconds)
-    if report.status == "timeout":
-        return MutantResult(mutant, "timeout", "", seconds)
-    return MutantResult(mutant, "survived", "", seconds)
+    symbolic = report.proof.status.value
+    first = report.proof.differences()
+    by_symbolic = first[0].text if first else ""
+    cx = report.counterexamples[0] if report.counterexamples else None
+    by_instances = report.differences > 0
+    killed_by = "" if not by_instances else "a difference" if cx is None else _killed_by(cx)
+    if by_instances or symbolic == "not proved":
+        status = "killed"
+    elif symbolic == "proved":
+        status = "proved"
+    elif report.status == "timeout":
+        status = "timeout"
+    else:
+        status = "survived"
+    return MutantResult(mutant, status, killed_by, seconds, symbolic, by_symbolic, by_instances)
 
 
-def _killed_by(cx: Any) -> str:
+def _killed_by(cx: Counterexample) -> str:
+    name = Path(cx.instance).name
+    if isinstance(cx, PlanCounterexample):
+        return f"plan level on {name}: {cx.reason}"
     args = ",".join(str(a) for a in cx.args)
     where = f"{cx.macro}({args})" if args else cx.macro
-    name = Path(cx.instance).name
-    if cx.kind == "plan":
-        return f"plan level on {name}: {cx.parted}"
     return f"{cx.kind} {where} on {name}, {cx.origin}"
 
 

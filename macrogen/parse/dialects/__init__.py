@@ -40,7 +40,7 @@ from macrogen.parse.dialects.incmode import MultiShot, is_multishot, to_one_shot
 from macrogen.timing import TimeModel
 from macrogen.timing import analyse as analyse_time
 
-__all__ = ["DIALECTS", "Back", "Convention", "MultiShot", "normalize", "writer_for"]
+__all__ = ["DIALECTS", "Back", "Convention", "MultiShot", "apply", "normalize", "writer_for"]
 
 DIALECTS = ("incmode", "timearg", "horizon", "shift", "samestep")
 
@@ -156,6 +156,25 @@ def writer_for(domain: Domain) -> Back:
         horizon=domain.horizon,
         new_time_first=conv.actions_time_first,
     )
+
+
+def apply(parsed: Parsed, convention: Convention, tm: TimeModel) -> Parsed:
+    """The rewrites of ``convention`` (found on an encoding, whose time model is ``tm``)
+    applied to more of its program, such as an instance: facts with the time first moved,
+    the horizon's constant counted as steps, time facts folded into the same constant."""
+    if convention.time_args:
+        parsed = timearg.to_last(parsed, convention.time_args)
+    facts = convention.time_facts
+    if facts is not None:
+        from dataclasses import replace as _replace
+
+        local = _replace(tm, horizon=None, time_pred=facts.pred)
+        parsed, _ = horizon.constant_for_facts(parsed, local, facts.horizon)
+    if convention.horizon_offset and tm.horizon is not None:
+        parsed = horizon.shifted(parsed, tm.horizon, convention.horizon_offset)
+    if convention.action_shift and convention.shifted:
+        parsed = shift.shift_keys(parsed, tm, convention.shifted, convention.action_shift)
+    return parsed
 
 
 def time_model(parsed: Parsed) -> TimeModel:

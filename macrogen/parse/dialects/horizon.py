@@ -81,8 +81,11 @@ class TimeFacts:
     locations: tuple[str, ...]
 
 
-def constant_for_facts(parsed: Parsed, tm: TimeModel) -> tuple[Parsed, TimeFacts | None]:
-    """Time steps given as facts and no constant: the facts as ``p(lo..H)``, ``#const H``."""
+def constant_for_facts(
+    parsed: Parsed, tm: TimeModel, name: str | None = None
+) -> tuple[Parsed, TimeFacts | None]:
+    """Time steps given as facts and no constant: the facts as ``p(lo..H)``, ``#const H``
+    (``H`` is ``name``, or a fresh one)."""
     if tm.horizon is not None or tm.time_pred is None:
         return parsed, None
     facts = [
@@ -108,7 +111,7 @@ def constant_for_facts(parsed: Parsed, tm: TimeModel) -> tuple[Parsed, TimeFacts
             facts[0][1].location,
         )
     names = {s.name for s in parsed.statements if s.name}
-    horizon = fresh_name("horizon", names, plain=True)
+    horizon = name or fresh_name("horizon", names, plain=True)
     out = Parsed(
         directives=parsed.directives,
         texts=parsed.texts,

@@ -21,6 +21,7 @@ puts ``tau + 1``. Both rename atoms one to one, so the answer sets correspond.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from macrogen.asp import Parsed
@@ -90,8 +91,12 @@ def step_level_keys(parsed: Parsed, tm: TimeModel) -> tuple[Key, ...]:
 
 def shift_actions(parsed: Parsed, tm: TimeModel, shift: int) -> Parsed:
     """Every step-level atom one step earlier (``shift`` is 1), so that actions read ``T``."""
-    levels, _ = step_levels(parsed, tm)
-    moved = {k for k, v in levels.items() if v in (STEP, PREVIOUS)}
+    return shift_keys(parsed, tm, step_level_keys(parsed, tm), shift)
+
+
+def shift_keys(parsed: Parsed, tm: TimeModel, keys: Iterable[Key], shift: int) -> Parsed:
+    """The atoms of the predicates ``keys`` ``shift`` steps earlier."""
+    moved = set(keys)
 
     def atom(x: Atom) -> Atom:
         k = key(x)
