@@ -8,15 +8,16 @@ that form by :mod:`macrogen.incremental`, one already in multi-shot form is used
 
 A plan found at horizon h is optimal when every smaller horizon from the start was refuted,
 and the start horizon is 0 or an admissible lower bound (``start_horizon="auto"`` asks the
-domain modules for one). ``satisficing`` returns the first plan of a growing horizon schedule
-instead; idle steps are then dropped from the plan.
+``lower_bound`` provider the caller passes, a domain plugin's; without one it starts at 0).
+``satisficing`` returns the first plan of a growing horizon schedule instead; idle steps are
+then dropped from the plan.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -34,6 +35,11 @@ __all__ = ["MODES", "Plan", "PlanStep", "Program", "clingo_error", "load_program
 
 MODES = ("incremental", "restart")
 Value = int | str
+
+LowerBound = Callable[[str, int, Sequence[tuple[str, int]]], int | None]
+"""A lower-bound provider: (instance file, the most simple actions a step performs, the
+encoding's simple actions as (name, arguments without the step)) -> an admissible bound on
+the number of steps, or None (see :func:`macrogen.domains.lower_bound`)."""
 
 
 @dataclass(frozen=True)
@@ -430,8 +436,12 @@ def plan(
     configuration: str | None = None,
     constants: dict[str, str] | None = None,
     program: Program | None = None,
+    lower_bound: LowerBound | None = None,
 ) -> Plan:
-    """Plan with ``encoding`` (one file or several) on ``instance`` (one or several files)."""
+    """Plan with ``encoding`` (one file or several) on ``instance`` (one or several files).
+
+    ``lower_bound`` gives the bound that ``start_horizon="auto"`` starts from (and that the
+    plan reports); without it there is none and "auto" starts at 0."""
     if mode not in MODES:
         raise InputError(f"unknown mode '{mode}' (expected one of {', '.join(MODES)})")
     if threads < 1:
@@ -441,7 +451,7 @@ def plan(
     clock = _Clock(timeout)
     prog = program or load_program(encoding, instance)
     # reported whatever the start, so that a satisficing plan says how far it may be off
-    lower = _lower_bound(prog)
+    lower = _lower_bound(prog, lower_bound)
     if start_horizon == "auto":
         start = lower or 0
     elif isinstance(start_horizon, int) and start_horizon >= 0:
@@ -555,14 +565,14 @@ def _geometric(start: int, bound: int) -> Iterator[int]:
     yield bound
 
 
-def _lower_bound(program: Program) -> int | None:
-    from macrogen.domains import lower_bound
-
+def _lower_bound(program: Program, provider: LowerBound | None) -> int | None:
+    if provider is None:
+        return None
     # the bound counts the model's own actions: macros (declared by the emitter's %@macro
     # comments) are left out here and divide it; any other action voids it
     simple = [(name, arity - 1) for name, arity in program.actions if name not in program.macros]
     for f in program.instance_files:
-        lb = lower_bound(f, program.max_macro_length, actions=simple)
+        lb = provider(f, program.max_macro_length, simple)
         if lb is not None:
             return lb
     return None

@@ -68,7 +68,7 @@ from macrogen.model import (
     map_terms,
     term_vars,
 )
-from macrogen.plan import clingo_error, plan
+from macrogen.plan import LowerBound, clingo_error, plan
 from macrogen.spec import MacroSpec, parse_spec
 
 __all__ = [
@@ -508,6 +508,7 @@ def solve_plans(
     mode: str = "incremental",
     save_dir: str | Path | None = None,
     on_result: Callable[[str, str], None] | None = None,
+    lower_bound: LowerBound | None = None,
 ) -> tuple[list[PlanTrace], list[str]]:
     """Plan every instance with the encoding (its files read as one program); the solved plans
     and notes on the others. ``save_dir`` keeps each plan as ``macrogen plan --json`` output
@@ -522,6 +523,7 @@ def solve_plans(
             mode=mode,
             timeout=timeout,
             start_horizon=start_horizon,
+            lower_bound=lower_bound,
         )
         if on_result is not None:
             on_result(str(inst), result.status)

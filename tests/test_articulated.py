@@ -16,7 +16,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from macrogen.cli import main
-from macrogen.domains import lower_bound
 from macrogen.domains.articulated import (
     ExtendedInstance,
     ExtendedState,
@@ -33,6 +32,7 @@ from macrogen.domains.articulated import (
     generate,
     goal_reached,
     initial_state,
+    lower_bound,
     optimal_plan,
     optimum,
     parse_instance,
@@ -250,7 +250,7 @@ SIMPLE_BASE = write_instance(SimpleInstance(3, 4, (0, 90, 180), (0, 0, None)))
         (BASE.replace(" angles(270).", ""), "angles/1 lacks 270", 2),
         (BASE.replace("angles(0).", "angles(0). angles(45)."), "angle 45 is not one of", 1),
         (BASE.replace("link(1..3).", "link(1..2). link(4)."), "must number the links 1..N", 0),
-        (BASE.replace("joint(1..2).", "joint(1..3)."), "joint/1 must be joint(1..2)", 0),
+        (BASE.replace("joint(1..2).", "joint(1..3)."), "joint/1 must be joint(1..2)", 7),
         (BASE + "goal(1,90).\n", "link 1 has two goals, 0 and 90", 18),
         (BASE + "goal(4,90).\n", "4 is not a link", 18),
         (BASE.replace("in_centre(1,0).", "in_centre(1,1)."), "at time 0", 9),

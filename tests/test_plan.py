@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 
 from macrogen.cli import main
 from macrogen.domains import articulated as A
+from macrogen.domains import lower_bound
 from macrogen.errors import InputError
 from macrogen.plan import plan
 
@@ -106,7 +107,9 @@ def test_standard_bound_keeps_the_optimum(tmp_path: Path) -> None:
 def test_auto_start_is_the_lower_bound_and_stays_optimal(tmp_path: Path) -> None:
     for inst in extended_instances(4, 4, 4, 21):
         path = write(tmp_path, inst)
-        result = plan([SAES, *KNOWLEDGE], path, start_horizon="auto", timeout=60)
+        result = plan(
+            [SAES, *KNOWLEDGE], path, start_horizon="auto", lower_bound=lower_bound, timeout=60
+        )
         assert result.lower_bound == A.extended_lower_bound(inst)
         assert result.stats["start_horizon"] == result.lower_bound
         assert result.length == A.extended_optimum(inst) and result.optimal
@@ -120,8 +123,12 @@ def test_no_lower_bound_for_actions_the_domain_does_not_know(tmp_path: Path) -> 
     hand_written.write_text("".join(x for x in text.splitlines(True) if "%@macro" not in x))
     (inst,) = extended_instances(4, 4, 1, 3)
     path = write(tmp_path, inst)
-    declared = plan(str(GEN / "maes.lp"), path, start_horizon="auto", timeout=60)
-    by_hand = plan(str(hand_written), path, start_horizon="auto", timeout=60)
+    declared = plan(
+        str(GEN / "maes.lp"), path, start_horizon="auto", lower_bound=lower_bound, timeout=60
+    )
+    by_hand = plan(
+        str(hand_written), path, start_horizon="auto", lower_bound=lower_bound, timeout=60
+    )
     assert declared.lower_bound == -(-A.extended_lower_bound(inst) // 3)
     assert by_hand.lower_bound is None and by_hand.stats["start_horizon"] == 0
     assert by_hand.length == declared.length and by_hand.optimal
@@ -143,13 +150,21 @@ def test_maes_plans_expand_to_valid_plans_of_at_most_as_many_steps(tmp_path: Pat
     # benchmark runs the large sets)
     for inst in extended_instances(3, 4, 5, 17) + extended_instances(3, 6, 3, 17):
         path = write(tmp_path, inst)
-        base = plan(SAES, path, start_horizon="auto", timeout=60)
-        macro = plan(str(GEN / "maes.lp"), path, start_horizon="auto", timeout=60)
+        base = plan(SAES, path, start_horizon="auto", lower_bound=lower_bound, timeout=60)
+        macro = plan(
+            str(GEN / "maes.lp"), path, start_horizon="auto", lower_bound=lower_bound, timeout=60
+        )
         assert base.solved and macro.solved and macro.optimal
         assert macro.length <= base.length == A.extended_optimum(inst)
         assert replay(inst, macro).ok, replay(inst, macro)
         # a macro-only plan, when there is one, takes no more steps than the simple one
-        only = plan(str(GEN / "maes_only.lp"), path, start_horizon="auto", max_horizon=base.length)
+        only = plan(
+            str(GEN / "maes_only.lp"),
+            path,
+            start_horizon="auto",
+            lower_bound=lower_bound,
+            max_horizon=base.length,
+        )
         if only.solved:
             found_only += 1
             assert replay(inst, only).ok
@@ -159,7 +174,14 @@ def test_maes_plans_expand_to_valid_plans_of_at_most_as_many_steps(tmp_path: Pat
 
 def test_satisficing_returns_a_valid_plan_and_its_gap(tmp_path: Path) -> None:
     (inst,) = extended_instances(5, 4, 1, 2)
-    result = plan(SAES, write(tmp_path, inst), satisficing=True, start_horizon="auto", timeout=60)
+    result = plan(
+        SAES,
+        write(tmp_path, inst),
+        satisficing=True,
+        start_horizon="auto",
+        lower_bound=lower_bound,
+        timeout=60,
+    )
     assert result.solved and replay(inst, result).ok
     assert result.length >= A.extended_optimum(inst)
     assert result.lower_bound == A.extended_lower_bound(inst)
@@ -180,6 +202,7 @@ def test_satisficing_resumes_timed_out_horizons_with_their_goal(
         write(tmp_path, inst),
         satisficing=True,
         start_horizon="auto",
+        lower_bound=lower_bound,
         timeout=120,
     )
     assert result.solved and replay(inst, result).ok

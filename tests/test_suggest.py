@@ -15,6 +15,7 @@ import pytest
 
 from macrogen.cli import main
 from macrogen.compose import compose
+from macrogen.domains import lower_bound
 from macrogen.errors import InputError
 from macrogen.model import Var
 from macrogen.parse import load_domain
@@ -106,7 +107,9 @@ def test_published_macros_rank_among_the_top_ten(saes, saes_result: Suggestions)
 
 def test_plan_fixtures_are_the_planners(saes, tmp_path: Path) -> None:
     instance = INSTANCES / "instance_02.lp"
-    plans, notes = solve_plans([SAES, SYMMETRY, BOUND], [instance], timeout=60, save_dir=tmp_path)
+    plans, notes = solve_plans(
+        [SAES, SYMMETRY, BOUND], [instance], timeout=60, save_dir=tmp_path, lower_bound=lower_bound
+    )
     assert not notes
     stored = json.loads((PLANS / "4_4" / "instance_02.json").read_text())
     again = json.loads((tmp_path / "instance_02.json").read_text())

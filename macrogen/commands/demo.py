@@ -12,7 +12,7 @@ import sys
 import time
 from pathlib import Path
 
-from macrogen.domains import articulated
+from macrogen.domains import articulated, lower_bound
 from macrogen.errors import InputError
 from macrogen.fileio import write_atomic
 from macrogen.pipeline import compile_macros
@@ -24,7 +24,7 @@ BOUND = "encodings/base/saes_bound.lp"
 MACROS = "encodings/macros/paper.macros"
 
 
-def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "demo",
         help="the pipeline on the shipped encodings and a generated instance",
@@ -88,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
     ((rel, inst),) = articulated.generate("extended", [args.links], [args.angles], 1, args.seed)
     instance = out / "instance.lp"
     write_atomic(instance, articulated.write_instance(inst))
-    optimum = articulated.extended_optimum(inst)
+    optimum = articulated.optimum(inst)
     _say(
         f"\n4. Generate an object of {args.links} links at {args.angles} angles: {instance} "
         f"(its optimum, by the domain's own dynamic program: {optimum} simple steps)"
@@ -112,6 +112,7 @@ def run(args: argparse.Namespace) -> int:
             start_horizon="auto",
             timeout=args.timeout,
             constants=constants,
+            lower_bound=lower_bound,
         )
         results.append((name, result, time.monotonic() - t0))
     _say(f"   {'':6}{'status':>9}{'steps':>7}{'simple steps':>14}{'time':>9}{'optimal':>9}")

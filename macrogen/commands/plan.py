@@ -6,11 +6,12 @@ import argparse
 import json
 import sys
 
+from macrogen.domains import DomainPlugin, find_plugin, lower_bound
 from macrogen.errors import InputError
 from macrogen.plan import MODES, Plan, plan
 
 
-def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "plan",
         help="find a plan of least length (fewest steps)",
@@ -80,7 +81,19 @@ def _constants(items: list[str]) -> dict[str, str]:
     return out
 
 
+def _checked(instances: list[str]) -> list[tuple[str, DomainPlugin]]:
+    """The instances a domain plugin knows, each checked: an inconsistent one is refused."""
+    known = []
+    for path in instances:
+        plugin = find_plugin(path)
+        if plugin is not None:
+            plugin.read(path)  # the first problem, with a count of the others
+            known.append((path, plugin))
+    return known
+
+
 def run(args: argparse.Namespace) -> int:
+    known = _checked(args.instance)
     result = plan(
         [args.encoding, *args.add],
         args.instance,
@@ -92,6 +105,7 @@ def run(args: argparse.Namespace) -> int:
         threads=args.threads,
         configuration=args.config,
         constants=_constants(args.const),
+        lower_bound=lower_bound if known else None,
     )
     if args.json:
         json.dump(result.to_json(), sys.stdout)

@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from macrogen.domains import lower_bound
 from macrogen.errors import InputError
 from macrogen.fileio import write_atomic
 from macrogen.parse import load_domain
@@ -185,6 +186,7 @@ def run(args: argparse.Namespace) -> int:
             mode=args.mode,
             save_dir=args.save_plans,
             on_result=progress,
+            lower_bound=lower_bound,
         )
         source = ", ".join(args.instances)
         if not plans:

@@ -1,80 +1,204 @@
-"""Planning domains that macrogen knows in plain Python (oracles for its encodings).
+"""Domain plugins: what macrogen knows about a planning domain besides its encodings.
 
-The one domain so far is the articulated object of ``encodings/base/``
-(:mod:`macrogen.domains.articulated`). :func:`lower_bound` is what the planner's
-``--start-horizon auto`` asks: a horizon below which no plan can exist.
+The generic stages (``plan``, ``bench``, ``report``, ``check``, ``suggest``) never import a
+domain. A command finds the plugin of an instance file with :func:`find_plugin` and hands the
+stage what it needs from it: ``plan()`` takes a lower-bound provider (a plugin's
+:meth:`DomainPlugin.lower_bound`), and ``macrogen plan`` refuses an instance whose plugin finds
+it inconsistent.
 
->>> from macrogen.domains.articulated import SimpleInstance
->>> lower_bound(SimpleInstance(links=2, angle_count=4, initial=(0, 0), goal=(90, 180)))
-2
+A plugin (the :class:`DomainPlugin` protocol) offers, for instance files of its domain:
+
+- ``recognises(text)``: whether a file's text is an instance of the domain (cheap, no solving);
+- ``read(path)``: the instance, or :class:`~macrogen.errors.InputError` at its first problem;
+- ``check(path, variant)``: every inconsistency of the instance, each with its place, and
+  whether its goal already holds (an :class:`InstanceCheck`);
+- ``lower_bound(path, macro_length, actions)``: an admissible bound on the plan length;
+- ``optimum(path)``: the exact optimum in simple actions, where the domain knows it;
+- ``replay(path, plan_path)``: a plan file replayed in the domain's simulator (a
+  :class:`PlanCheck`);
+
+The one plugin so far is the articulated object (:mod:`macrogen.domains.articulated`).
+Plugins are imported only when an instance file is looked at:
+
+>>> [p.name for p in plugins()]
+['articulated']
 """
 
 from __future__ import annotations
 
+import importlib
 import os
 from collections.abc import Collection
-from pathlib import Path
+from dataclasses import dataclass, field
+from typing import Any, Protocol
 
-from macrogen.domains.articulated import (
-    EXTENDED_ACTIONS,
-    SIMPLE_ACTIONS,
-    ExtendedInstance,
-    Instance,
-    SimpleInstance,
-    instance_lower_bound,
-    parse_instance,
-)
-from macrogen.errors import InputError
+from macrogen.errors import InputError, SourceLocation
+from macrogen.fileio import read_text
 
-__all__ = ["lower_bound"]
+__all__ = [
+    "PLUGINS",
+    "DomainPlugin",
+    "InstanceCheck",
+    "PlanCheck",
+    "Problem",
+    "find_plugin",
+    "lower_bound",
+    "plugin_for",
+    "plugins",
+]
+
+PLUGINS: tuple[str, ...] = ("macrogen.domains.articulated.plugin:PLUGIN",)
+"""Where the plugins are, as ``module:attribute``; the first that recognises a file is its."""
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One inconsistency of an input, at its place (the file alone when it is a lack)."""
+
+    location: SourceLocation
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.location}: {self.message}"
+
+    def to_json(self) -> dict[str, Any]:
+        loc = self.location
+        return {"file": loc.file, "line": loc.line, "column": loc.column, "message": self.message}
+
+
+@dataclass(frozen=True)
+class InstanceCheck:
+    """The verdict on one instance: its problems, and whether there is anything to do.
+
+    ``goal_holds`` is None when the instance has problems (its state is not known then);
+    ``summary`` describes a consistent instance in a few words.
+    """
+
+    file: str
+    domain: str
+    variant: str | None
+    problems: tuple[Problem, ...]
+    goal_holds: bool | None = None
+    summary: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "file": self.file,
+            "domain": self.domain,
+            "model": self.variant,
+            "consistent": self.ok,
+            "goal_holds": self.goal_holds,
+            "summary": self.summary,
+            "problems": [p.to_json() for p in self.problems],
+        }
+
+
+@dataclass(frozen=True)
+class PlanCheck:
+    """A plan replayed from an instance's initial state.
+
+    ``failure`` is None for a plan that applies and reaches the goal; otherwise it says at
+    which step and why (``location`` is the plan file, at the step's place when known).
+    """
+
+    plan_file: str
+    steps: int
+    actions: int
+    failure: str | None = None
+    location: SourceLocation | None = None
+    notes: tuple[str, ...] = field(default=())
+
+    @property
+    def ok(self) -> bool:
+        return self.failure is None
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "plan": self.plan_file,
+            "valid": self.ok,
+            "steps": self.steps,
+            "actions": self.actions,
+            "failure": self.failure,
+            "where": None if self.location is None else str(self.location),
+            "notes": list(self.notes),
+        }
+
+
+class DomainPlugin(Protocol):
+    """What a domain offers macrogen (see the module's docstring)."""
+
+    name: str
+    variants: tuple[str, ...]
+
+    def recognises(self, text: str) -> bool: ...
+
+    def read(self, path: str) -> Any: ...
+
+    def check(self, path: str, variant: str | None = None) -> InstanceCheck: ...
+
+    def lower_bound(
+        self, path: str, macro_length: int, actions: Collection[tuple[str, int]] | None
+    ) -> int | None: ...
+
+    def optimum(self, path: str) -> int | None: ...
+
+    def replay(self, path: str, plan_path: str) -> PlanCheck: ...
+
+
+def plugins() -> list[DomainPlugin]:
+    """The plugins of :data:`PLUGINS`, imported on first use."""
+    found: list[DomainPlugin] = []
+    for ref in PLUGINS:
+        module, _, attribute = ref.partition(":")
+        found.append(getattr(importlib.import_module(module), attribute))
+    return found
+
+
+def find_plugin(path: str | os.PathLike[str]) -> DomainPlugin | None:
+    """The plugin whose domain the instance file belongs to, or None.
+
+    Raises :class:`InputError` when the file cannot be read (missing, a directory, not text).
+    """
+    text = read_text(path, "instance file")
+    for plugin in plugins():
+        if plugin.recognises(text):
+            return plugin
+    return None
+
+
+def plugin_for(path: str | os.PathLike[str]) -> DomainPlugin:
+    """:func:`find_plugin`, refusing a file that no plugin recognises."""
+    plugin = find_plugin(path)
+    if plugin is None:
+        known = ", ".join(p.name for p in plugins())
+        raise InputError(
+            f"not an instance of a domain macrogen knows ({known})", SourceLocation(str(path))
+        )
+    return plugin
 
 
 def lower_bound(
-    source: str | os.PathLike[str] | Instance,
+    path: str | os.PathLike[str],
     macro_length: int = 1,
     actions: Collection[tuple[str, int]] | None = None,
 ) -> int | None:
-    """An admissible lower bound of the optimal horizon, or None when it does not apply.
+    """An admissible lower bound of the optimal horizon for an instance file, or None.
 
-    Parameters
-    ----------
-    source:
-        An instance, or the path of an instance file. A file that is not an articulated-object
-        instance (another domain, or not readable) gives None; the planner then starts low.
-    macro_length:
-        The most simple actions one step of the encoding can perform (1 for the base
-        encodings; the length of the longest macro for a macro encoding). A plan of ``h``
-        steps performs at most ``h * macro_length`` actions, so the bound on actions is
-        divided by it, rounding up.
-    actions:
-        The encoding's simple actions as (name, number of arguments without the step), macros
-        left out. When given, the bound holds only if they are the model's own actions: an
-        encoding with other actions (a macro that is not declared as one, say) gets None,
-        since a step of it may do more than one of the model's actions.
-
-    Returns
-    -------
-    int or None
-        Simple model: the exact optimum (the closed form). Extended model: the cheap
-        admissible bound :func:`~macrogen.domains.articulated.extended_lower_bound`.
+    None when no plugin knows the file, or its plugin has no bound for it (an inconsistent
+    instance, actions the domain does not know). This is a lower-bound provider for
+    :func:`macrogen.plan.plan`. ``macro_length`` and ``actions``: see
+    :meth:`DomainPlugin.lower_bound`.
     """
     if macro_length < 1:
         raise ValueError(f"a step performs at least one action, not {macro_length}")
-    if isinstance(source, SimpleInstance | ExtendedInstance):
-        inst: Instance = source
-    else:
-        try:
-            text = Path(source).read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError):
-            return None
-        if "hasAngle" not in text:
-            return None
-        try:
-            inst = parse_instance(text, os.fspath(source))
-        except InputError:
-            return None
-    if actions is not None:
-        known = SIMPLE_ACTIONS if isinstance(inst, SimpleInstance) else EXTENDED_ACTIONS
-        if any(known.get(name) != arity for name, arity in actions):
-            return None
-    return -(-instance_lower_bound(inst) // macro_length)
+    try:
+        plugin = find_plugin(path)
+    except InputError:
+        return None
+    if plugin is None:
+        return None
+    return plugin.lower_bound(os.fspath(path), macro_length, actions)

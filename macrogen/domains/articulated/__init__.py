@@ -22,7 +22,11 @@ This package is the one entry point; what comes in and goes out:
   (:mod:`.states`, :mod:`.rules`, :mod:`.simulator`); plans as data in, a verdict out
   (:mod:`.plans`); breadth-first search over the states (:mod:`.search`);
 - an instance in, its optimum, an optimal plan and an admissible lower bound out
-  (:mod:`.optima`).
+  (:mod:`.optima`);
+- instance files and plan files in, every problem of an instance (:func:`check_instance`),
+  a plan's verdict (:mod:`.replay`), pictures (:mod:`.pictures`) and execution with faults
+  and re-planning (:mod:`.execution`) out; :data:`PLUGIN` is all of it behind
+  :class:`macrogen.domains.DomainPlugin`.
 """
 
 from __future__ import annotations
@@ -34,7 +38,12 @@ from macrogen.domains.articulated.instance import (
     Model,
     SimpleInstance,
 )
-from macrogen.domains.articulated.io import parse_instance, read_instance, write_instance
+from macrogen.domains.articulated.io import (
+    check_text,
+    parse_instance,
+    read_instance,
+    write_instance,
+)
 from macrogen.domains.articulated.optima import (
     extended_lower_bound,
     extended_optimum,
@@ -44,6 +53,7 @@ from macrogen.domains.articulated.optima import (
     simple_optimum,
 )
 from macrogen.domains.articulated.plans import IllegalStep, Validation, validate_plan
+from macrogen.domains.articulated.plugin import PLUGIN, check_instance, lower_bound
 from macrogen.domains.articulated.search import bfs_angle_distances, bfs_optimum
 from macrogen.domains.articulated.simulator import applicable, apply, successors
 from macrogen.domains.articulated.states import (
@@ -61,6 +71,7 @@ from macrogen.domains.articulated.states import (
 __all__ = [
     "EXTENDED_ACTIONS",
     "GRIPPERS",
+    "PLUGIN",
     "SIMPLE_ACTIONS",
     "ExtendedInstance",
     "ExtendedState",
@@ -76,12 +87,15 @@ __all__ = [
     "apply",
     "bfs_angle_distances",
     "bfs_optimum",
+    "check_instance",
+    "check_text",
     "extended_lower_bound",
     "extended_optimum",
     "generate",
     "goal_reached",
     "initial_state",
     "instance_lower_bound",
+    "lower_bound",
     "optimal_plan",
     "optimum",
     "parse_instance",

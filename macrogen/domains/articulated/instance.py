@@ -76,13 +76,17 @@ class SimpleInstance(_InstanceBase):
 
 @dataclass(frozen=True)
 class ExtendedInstance(_InstanceBase):
-    """An instance of the extended model: joints ``1..links-1``, two grippers free at time 0.
+    """An instance of the extended model: joints ``1..links-1``, two grippers.
 
     ``centre`` is the joint in the centre of the workspace at time 0, or ``None``.
+    ``grasped`` holds the pairs ``(gripper, link)`` held at time 0: none (the published
+    format: both grippers free), or both grippers holding the two links of the centred joint
+    (a state in the middle of a session, as a robot observes it between two actions).
     """
 
     centre: int | None = None
     timemax: int = 10
+    grasped: tuple[tuple[int, int], ...] = ()
     model: ClassVar[Model] = "extended"
 
     def __post_init__(self) -> None:
@@ -91,6 +95,16 @@ class ExtendedInstance(_InstanceBase):
             raise ValueError(f"the centred joint {self.centre} is not a joint 1..{self.links - 1}")
         if self.timemax < 0:
             raise ValueError(f"timemax must not be negative, not {self.timemax}")
+        if tuple(sorted(self.grasped)) != self.grasped:
+            raise ValueError(f"the grasps {self.grasped} must be sorted by gripper")
+        reason = grasp_problem(self.links, self.centre, self.grasped)
+        if reason is not None:
+            raise ValueError(reason)
+
+    @property
+    def held(self) -> bool:
+        """Whether both grippers hold the links of the centred joint at time 0."""
+        return bool(self.grasped)
 
     @property
     def joints(self) -> tuple[int, ...]:
@@ -99,6 +113,51 @@ class ExtendedInstance(_InstanceBase):
 
 
 Instance: TypeAlias = SimpleInstance | ExtendedInstance
+
+GRIPPERS = (0, 1)
+
+
+def grasp_problem(
+    links: int, centre: int | None, grasped: tuple[tuple[int, int], ...]
+) -> str | None:
+    """Why grasps ``(gripper, link)`` at time 0 cannot be a state of the model, or None.
+
+    Only ``take_links_to_move`` grasps, both grippers at once, the two links of the centred
+    joint; nothing can move the centre while they hold (a move needs a free gripper), and
+    only ``release_links`` lets go, of both at once. So a state holds nothing, or both links
+    of the centred joint: one gripper alone could never be freed by any action.
+    """
+    if not grasped:
+        return None
+    grippers = [g for g, _ in grasped]
+    held = [link for _, link in grasped]
+    for gripper, link in grasped:
+        if gripper not in GRIPPERS:
+            return f"gripper {gripper} does not exist (the grippers are 0 and 1)"
+        if not 1 <= link <= links:
+            return f"gripper {gripper} holds link {link}, which is not a link 1..{links}"
+    if len(set(grippers)) < len(grippers):
+        return f"gripper {grippers[0]} holds two links, {held[0]} and {held[1]}"
+    if len(set(held)) < len(held):
+        return f"link {held[0]} is held by both grippers"
+    if len(grasped) != 2:
+        gripper, link = grasped[0]
+        return (
+            f"gripper {gripper} holds link {link} alone: no action frees one gripper "
+            "(release_links lets go of two links, both held)"
+        )
+    low, high = sorted(held)
+    if centre is None:
+        return (
+            f"the grippers hold links {low} and {high}, but no joint is in the centre "
+            "(they can only hold the two links of the centred joint)"
+        )
+    if (low, high) != (centre, centre + 1):
+        return (
+            f"the grippers hold links {low} and {high}, not the links {centre} and "
+            f"{centre + 1} of the centred joint {centre}"
+        )
+    return None
 
 
 def _steps(inst: Instance, link: int, angle: int) -> int:

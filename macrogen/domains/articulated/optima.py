@@ -70,7 +70,10 @@ def _extended_dp(inst: ExtendedInstance) -> tuple[int, list[tuple[int, int]]]:
     lower turns ``x`` and upper turns ``y`` leads to ``(t + y - x, lam - x)`` at link ``J+1``,
     costs ``dist(x) + dist(y)`` rotations plus a session (move, take, release: 3; 2 at the
     initially centred joint) when it turns at all; the chain ends with ``lam = 0``. The plan
-    needs one release fewer than sessions: the caller subtracts 1. Each joint is taken in two
+    needs one release fewer than sessions: the caller subtracts 1. When the grippers hold the
+    centred joint's links at time 0 (``inst.held``), its session has begun: it costs nothing
+    more, and every other joint's session costs 3 (the release of the held links included),
+    with nothing to subtract. Each joint is taken in two
     halves (first ``x``, then ``y``, remembering whether ``x != 0``), so that a joint costs
     ``O(n^3)`` even when the next link has no goal.
     """
@@ -81,7 +84,7 @@ def _extended_dp(inst: ExtendedInstance) -> tuple[int, list[tuple[int, int]]]:
     }
     backs: list[tuple[dict[_Mid, tuple[_Key, int]], dict[_Key, tuple[_Mid, int]]]] = []
     for joint in inst.joints:
-        setup = 2 if joint == inst.centre else 3
+        setup = (0 if inst.held else 2) if joint == inst.centre else 3
         wanted = turns[joint]
         mid: dict[_Mid, int] = {}
         mid_back: dict[_Mid, tuple[_Key, int]] = {}
@@ -116,7 +119,7 @@ def extended_optimum(inst: ExtendedInstance) -> int:
     if goal_reached(inst, initial_state(inst)):
         return 0
     cost, _choices = _extended_dp(inst)
-    return cost - 1
+    return cost if inst.held else cost - 1
 
 
 def extended_lower_bound(inst: ExtendedInstance) -> int:
@@ -130,6 +133,10 @@ def extended_lower_bound(inst: ExtendedInstance) -> int:
     when the initially centred joint lies in one of those gaps (or when ``k = 0`` and some
     goal link must still turn: then one session of cost at least 2, or 3 without a centred
     joint, is needed).
+
+    From a held state (both grippers on the centred joint's links) a plan costs the rotations
+    plus 3 per rotating joint other than the centred one, so the sessions cost ``3k``, less 3
+    when the centred joint lies in a needed gap (and nothing more when ``k = 0``).
     """
     turns = [t for t in _goal_turns(inst) if t is not None]
     if not any(turns):
@@ -140,9 +147,11 @@ def extended_lower_bound(inst: ExtendedInstance) -> int:
         sum(_circular(e, n) for _a, _b, e in needed),
         max(_circular(t, n) for t in turns),
     )
+    in_gap = inst.centre is not None and any(a <= inst.centre < b for a, b, _e in needed)
+    if inst.held:
+        return rotations + 3 * (len(needed) - in_gap)
     if not needed:
         return rotations + 3 - 1 - (inst.centre is not None)
-    in_gap = inst.centre is not None and any(a <= inst.centre < b for a, b, _e in needed)
     return rotations + 3 * len(needed) - 1 - in_gap
 
 
@@ -193,27 +202,41 @@ def _extended_plan(inst: ExtendedInstance) -> list[tuple[str, _Args]]:
     _cost, choices = _extended_dp(inst)
     active = [j for j, (x, y) in zip(inst.joints, choices, strict=True) if x or y]
     active.sort(key=lambda j: (j != inst.centre, j))
-    state: State = initial_state(inst)
+    state = initial_state(inst)
+    assert isinstance(state, ExtendedState)
     calls: list[tuple[str, _Args]] = []
 
     def do(action: str, *args: int) -> None:
         nonlocal state
-        state = apply(inst, state, action, args)
+        after = apply(inst, state, action, args)
+        assert isinstance(after, ExtendedState)
+        state = after
         calls.append((action, args))
 
+    def holder(link: int) -> int:
+        return next(g for g, held in state.grasped if held == link)
+
+    if inst.held and active[0] != inst.centre:
+        c = inst.centre
+        assert c is not None
+        do("release_links", c + 1, c, c, holder(c + 1), holder(c))
     n = inst.angle_count
     for number, joint in enumerate(active):
         x, y = choices[joint - 1]
-        assert isinstance(state, ExtendedState)
-        if state.centre != joint:
-            do("move_link_to_central", joint, joint, 0)
-        do("take_links_to_move", joint + 1, joint, joint, 0, 1)
-        for l1, l2, g1, g2, turn in ((joint + 1, joint, 0, 1, y), (joint, joint + 1, 1, 0, x)):
+        if not state.grasped:
+            if state.centre != joint:
+                do("move_link_to_central", joint, joint, 0)
+            do("take_links_to_move", joint + 1, joint, joint, 0, 1)
+        upper, lower = holder(joint + 1), holder(joint)
+        for l1, l2, g1, g2, turn in (
+            (joint + 1, joint, upper, lower, y),
+            (joint, joint + 1, lower, upper, x),
+        ):
             signed = _signed(turn, n)
             for _ in range(abs(signed)):
                 old = state.angles[l1 - 1]
                 new = (old + inst.granularity * (1 if signed > 0 else -1)) % 360
                 do("changeAngle", l1, l2, joint, new, old, g1, g2)
         if number < len(active) - 1:
-            do("release_links", joint + 1, joint, joint, 0, 1)
+            do("release_links", joint + 1, joint, joint, upper, lower)
     return calls

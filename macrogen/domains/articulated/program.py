@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import clingo
 import clingo.ast
 
+from macrogen.domains import Problem
 from macrogen.domains.articulated.instance import _Args
 from macrogen.errors import InputError, SourceLocation
 
@@ -28,9 +29,12 @@ class _Program:
     definitions: list[clingo.ast.AST] = field(default_factory=list)
     rules: list[clingo.ast.AST] = field(default_factory=list)
     goals: list[tuple[int, int, SourceLocation]] = field(default_factory=list)
+    problems: list[Problem] = field(default_factory=list)
 
     @classmethod
     def parse(cls, text: str, file: str) -> _Program:
+        """Parse the text; a statement that an instance cannot have becomes a problem and is
+        left out. A syntax error raises :class:`InputError` (clingo reads no further)."""
         statements: list[clingo.ast.AST] = []
         messages: list[str] = []
         try:
@@ -44,7 +48,7 @@ class _Program:
             if kind == clingo.ast.ASTType.Program:
                 base = stm.name == "base"
             elif not base:
-                raise InputError("an instance has no program parts but base", program.loc(stm))
+                program.problem("an instance has no program parts but base", stm)
             elif kind == clingo.ast.ASTType.Definition:
                 program.definitions.append(stm)
             elif kind == clingo.ast.ASTType.Rule:
@@ -54,25 +58,30 @@ class _Program:
                 clingo.ast.ASTType.ShowTerm,
                 clingo.ast.ASTType.Comment,
             ):
-                raise InputError(f"unexpected statement in an instance: {stm}", program.loc(stm))
+                program.problem(f"unexpected statement in an instance: {stm}", stm)
         return program
 
     def loc(self, node: clingo.ast.AST) -> SourceLocation:
         begin = node.location.begin
         return SourceLocation(self.file, begin.line, begin.column)
 
+    def problem(self, message: str, stm: clingo.ast.AST) -> None:
+        self.problems.append(Problem(self.loc(stm), message))
+
     def _add_rule(self, stm: clingo.ast.AST) -> None:
         if stm.head.ast_type != clingo.ast.ASTType.Literal or stm.head.atom.ast_type not in (
             clingo.ast.ASTType.BooleanConstant,
             clingo.ast.ASTType.SymbolicAtom,
         ):
-            raise InputError(f"an instance states facts, not {stm}", self.loc(stm))
-        if stm.head.atom.ast_type == clingo.ast.ASTType.BooleanConstant:
-            self.goals.append(self._goal_constraint(stm))
+            self.problem(f"an instance states facts, not {stm}", stm)
+        elif stm.head.atom.ast_type == clingo.ast.ASTType.BooleanConstant:
+            goal = self._goal_constraint(stm)
+            if goal is not None:
+                self.goals.append(goal)
         else:
             self.rules.append(stm)
 
-    def _goal_constraint(self, stm: clingo.ast.AST) -> tuple[int, int, SourceLocation]:
+    def _goal_constraint(self, stm: clingo.ast.AST) -> tuple[int, int, SourceLocation] | None:
         """``:- not hasAngle(L,A,T).`` with numbers ``L``, ``A`` (the published goal form)."""
         where = self.loc(stm)
         body = stm.body
@@ -90,11 +99,12 @@ class _Program:
                 numbers = [_number_term(link), _number_term(angle)]
                 if numbers[0] is not None and numbers[1] is not None:
                     return numbers[0], numbers[1], where
-        raise InputError(
+        self.problem(
             "the only constraints an instance may have are goals "
             f"':- not hasAngle(L,A,timemax).', not {str(stm).replace('#false :-', ':-')}",
-            where,
+            stm,
         )
+        return None
 
     def ground(self) -> dict[tuple[str, int], list[tuple[clingo.Symbol, bool]]]:
         """Ground the facts and rules; return the atoms by signature, each with ``is_fact``."""

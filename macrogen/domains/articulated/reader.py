@@ -1,14 +1,18 @@
-"""The checks of an instance's ground facts, and the instance they describe.
+"""The checks of an instance's facts, and the instance they describe.
 
-In: a grounded :class:`~.program._Program`. Out: an :data:`~.instance.Instance`, or an
-:class:`~macrogen.errors.InputError` at the place of the first problem.
+In: the :class:`~.facts.Facts` of a file, and the model to check it as (None: the model its
+facts show). Out: the :data:`~.instance.Instance`, or None; every problem found goes to
+``facts.problems``, each at the place of the fact or definition at fault (the file alone for
+something missing), in the order of the checks: the checks go on after a problem wherever
+what they need is known, so that one pass finds all of them.
 """
 
 from __future__ import annotations
 
 import clingo
-import clingo.ast
 
+from macrogen.domains.articulated.extended_facts import extended_state
+from macrogen.domains.articulated.facts import Facts, exact
 from macrogen.domains.articulated.instance import (
     ExtendedInstance,
     Instance,
@@ -16,8 +20,7 @@ from macrogen.domains.articulated.instance import (
     SimpleInstance,
     _Args,
 )
-from macrogen.domains.articulated.program import _CONST_ATOM, _CONSTANTS, _call, _Program
-from macrogen.errors import InputError, SourceLocation
+from macrogen.domains.articulated.program import _call
 
 _SIMPLE_PREDICATES = {
     ("angles", 1),
@@ -35,260 +38,225 @@ _EXTENDED_PREDICATES = {
     ("joint", 1),
     ("free", 2),
     ("in_centre", 2),
+    ("grasped", 3),
+    ("in_hand", 2),
     ("hasAngle", 3),
     ("connected", 2),
     ("goal", 2),
 }
 
 
-class _Reader:
-    """Checks the ground atoms of an instance and builds it; every error names its location."""
-
-    def __init__(
-        self, program: _Program, atoms: dict[tuple[str, int], list[tuple[clingo.Symbol, bool]]]
-    ) -> None:
-        self.program = program
-        self.file = program.file
-        self.constants: dict[str, clingo.Symbol] = {}
-        self.facts: dict[tuple[str, int], list[_Args]] = {}
-        self.symbols: dict[tuple[str, _Args], clingo.Symbol] = {}
-        self.goal_locations: dict[_Args, SourceLocation] = {}
-        for (name, arity), found in atoms.items():
-            if name == _CONST_ATOM:
-                self.constants = dict(zip(_CONSTANTS, found[0][0].arguments, strict=True))
-                continue
-            for sym, is_fact in found:
-                self._add(name, arity, sym, is_fact)
-        for link, angle, where in program.goals:
-            self.facts.setdefault(("goal", 2), []).append((link, angle))
-            self.goal_locations.setdefault((link, angle), where)
-
-    def _add(self, name: str, arity: int, sym: clingo.Symbol, is_fact: bool) -> None:
-        if not is_fact:
-            raise InputError(f"{sym} is not a fact (an instance is a set of facts)", self.at(sym))
-        args = []
-        for arg in sym.arguments:
-            if arg.type != clingo.SymbolType.Number:
-                raise InputError(f"{sym}: the arguments must be integers", self.at(sym))
-            args.append(int(arg.number))
-        self.facts.setdefault((name, arity), []).append(tuple(args))
-        self.symbols[(name, tuple(args))] = sym
-
-    # -- locations ----------------------------------------------------------------------------
-
-    def at(self, sym: clingo.Symbol) -> SourceLocation:
-        return self.program.locate(sym)
-
-    def at_fact(self, name: str, args: _Args) -> SourceLocation:
-        if name == "goal" and args in self.goal_locations:
-            return self.goal_locations[args]
-        sym = self.symbols.get((name, args))
-        return self.at(sym) if sym is not None else SourceLocation(self.file)
-
-    def error(self, message: str, name: str | None = None, args: _Args = ()) -> InputError:
-        where = SourceLocation(self.file) if name is None else self.at_fact(name, args)
-        return InputError(message, where)
-
-    def get(self, name: str, arity: int) -> list[_Args]:
-        return sorted(set(self.facts.get((name, arity), [])))
-
-    # -- the checks ---------------------------------------------------------------------------
-
-    def instance(self) -> Instance:
-        model = self.model()
-        known = _SIMPLE_PREDICATES if model == "simple" else _EXTENDED_PREDICATES
-        for (name, arity), found in sorted(self.facts.items()):
-            if (name, arity) not in known:
-                args = sorted(found)[0]
-                raise self.error(
-                    f"unexpected fact {name}/{arity} in an instance of the {model} model",
-                    name,
-                    args,
-                )
-        angles = self.angles()
-        timemax = self.timemax()
-        if model == "simple":
-            links = self.numbered("joint", 1, "links")
-            self.exact("isLinked", {(j, j + 1) for j in range(1, links)}, "isLinked(J,J+1), J < N")
-        else:
-            links = self.numbered("link", 1, "links")
-            if self.get("joint", 1) != [(j,) for j in range(1, links)]:
-                raise self.error(f"joint/1 must be joint(1..{links - 1}) for {links} links")
-            pairs = {(j, j) for j in range(1, links)} | {(j, j + 1) for j in range(1, links)}
-            self.exact("connected", pairs, "connected(J,J) and connected(J,J+1)")
-            self.exact("gripper", {(0,), (1,)}, "the grippers 0 and 1")
-            self.exact("free", {(0, 0), (1, 0)}, "both grippers free at time 0")
-        initial = self.initial(links, angles)
-        goal = self.goal(links, angles)
-        if model == "simple":
-            return SimpleInstance(links, len(angles), initial, goal, timemax)
-        centre = self.centre(links)
-        return ExtendedInstance(links, len(angles), initial, goal, centre, timemax)
-
-    def model(self) -> Model:
-        simple = bool(self.get("isLinked", 2))
-        extended = bool(self.get("gripper", 1) or self.get("connected", 2))
-        if simple and extended:
-            raise self.error(
-                "the file mixes the simple model (isLinked/2) and the extended one "
-                "(gripper/1, connected/2)"
+def read_facts(facts: Facts, model: Model | None = None) -> Instance | None:
+    """Check the facts as an instance of ``model``; the instance when no problem was found."""
+    before = len(facts.problems)
+    chosen = _model(facts, model)
+    if chosen is None:
+        return None
+    known = _SIMPLE_PREDICATES if chosen == "simple" else _EXTENDED_PREDICATES
+    for (name, arity), found in sorted(facts.facts.items()):
+        if (name, arity) not in known:
+            facts.problem(
+                f"unexpected fact {name}/{arity} in an instance of the {chosen} model",
+                name,
+                sorted(found)[0],
             )
-        if not simple and not extended:
-            raise self.error(
-                "not an articulated-object instance: no isLinked/2 facts (simple model) and "
-                "no gripper/1 or connected/2 facts (extended model)"
+    angles = _angles(facts)
+    timemax = _timemax(facts)
+    if chosen == "simple":
+        links = numbered(facts, "joint", "links")
+        if links is not None:
+            exact(
+                facts, "isLinked", {(j, j + 1) for j in range(1, links)}, "isLinked(J,J+1), J < N"
             )
-        return "simple" if simple else "extended"
+        initial, goal = _initial(facts, links, angles), _goal(facts, links, angles)
+        if len(facts.problems) > before or links is None or angles is None:
+            return None
+        assert initial is not None and timemax is not None
+        return SimpleInstance(links, len(angles), initial, goal, timemax)
+    links = numbered(facts, "link", "links")
+    state = extended_state(facts, links)
+    initial, goal = _initial(facts, links, angles), _goal(facts, links, angles)
+    centre, grasped = state.finish()
+    if len(facts.problems) > before or links is None or angles is None:
+        return None
+    assert initial is not None and timemax is not None
+    return ExtendedInstance(links, len(angles), initial, goal, centre, timemax, grasped)
 
-    def constant(self, name: str) -> int:
-        sym = self.constants.get(name)
-        if sym is None or (sym.type == clingo.SymbolType.Function and sym.name == name):
-            raise self.error(f"no #const {name} (the published format has '#const {name} = ...')")
-        if sym.type != clingo.SymbolType.Number:
-            raise InputError(
-                f"#const {name} must be an integer, not {sym}", self.program.definition(name)
-            )
-        return int(sym.number)
 
-    def angles(self) -> list[int]:
-        found = [a for (a,) in self.get("angles", 1)]
-        if not found:
-            raise self.error("no angles/1 facts")
-        granularity = self.constant("granularity")
-        where = self.program.definition("granularity")
-        if granularity <= 0 or 360 % granularity or granularity > 180:
-            raise InputError(
-                f"granularity {granularity} is not 360/n for a number of angles n >= 2", where
-            )
-        n = len(found)
-        if n >= 2 and 360 % n == 0 and found == list(range(0, 360, 360 // n)):
-            if granularity != 360 // n:
-                raise InputError(
-                    f"granularity {granularity} is not 360/n = {360 // n} for the {n} angles "
-                    "of angles/1",
-                    where,
-                )
-        expected = list(range(0, 360, granularity))
-        for angle in found:
-            if angle not in expected:
-                raise self.error(
-                    f"angle {angle} is not one of 0, {granularity}, ..., {360 - granularity} "
-                    f"(granularity {granularity})",
-                    "angles",
-                    (angle,),
-                )
-        if found != expected:
-            missing = ", ".join(str(a) for a in expected if a not in found)
-            raise InputError(
-                f"granularity {granularity} is not 360/n for the {len(found)} angles given "
-                f"(angles/1 lacks {missing})",
+def _model(facts: Facts, model: Model | None) -> Model | None:
+    simple = bool(facts.get("isLinked", 2))
+    extended = bool(facts.get("gripper", 1) or facts.get("connected", 2))
+    if model is not None:
+        if (model == "simple" and extended and not simple) or (
+            model == "extended" and simple and not extended
+        ):
+            other = "extended" if model == "simple" else "simple"
+            facts.problem(f"the file is an instance of the {other} model, not of the {model} one")
+        return model
+    if simple and extended:
+        facts.problem(
+            "the file mixes the simple model (isLinked/2) and the extended one "
+            "(gripper/1, connected/2)"
+        )
+        return None
+    if not simple and not extended:
+        facts.problem(
+            "not an articulated-object instance: no isLinked/2 facts (simple model) and "
+            "no gripper/1 or connected/2 facts (extended model)"
+        )
+        return None
+    return "simple" if simple else "extended"
+
+
+def _constant(facts: Facts, name: str) -> int | None:
+    sym = facts.constants.get(name)
+    if sym is None or (sym.type == clingo.SymbolType.Function and sym.name == name):
+        facts.problem(f"no #const {name} (the published format has '#const {name} = ...')")
+        return None
+    if sym.type != clingo.SymbolType.Number:
+        facts.problem_at(f"#const {name} must be an integer, not {sym}", facts.definition(name))
+        return None
+    return int(sym.number)
+
+
+def _angles(facts: Facts) -> list[int] | None:
+    """The angles of angles/1 when they and the granularity agree (else None)."""
+    found = [a for (a,) in facts.get("angles", 1)]
+    if not found:
+        facts.problem("no angles/1 facts")
+        return None
+    granularity = _constant(facts, "granularity")
+    if granularity is None:
+        return None
+    where = facts.definition("granularity")
+    if granularity <= 0 or 360 % granularity or granularity > 180:
+        facts.problem_at(
+            f"granularity {granularity} is not 360/n for a number of angles n >= 2", where
+        )
+        return None
+    n = len(found)
+    if n >= 2 and 360 % n == 0 and found == list(range(0, 360, 360 // n)):
+        if granularity != 360 // n:
+            facts.problem_at(
+                f"granularity {granularity} is not 360/n = {360 // n} for the {n} angles "
+                "of angles/1",
                 where,
             )
-        return found
-
-    def timemax(self) -> int:
-        times = [t for (t,) in self.get("time", 1)]
-        if not times:
-            raise self.error("no time/1 facts (the published format has 'time(0..timemax).')")
-        if times != list(range(len(times))):
-            raise self.error(
-                f"time/1 must be 0..T, found {', '.join(str(t) for t in times)}",
-                "time",
-                (times[0],),
-            )
-        return times[-1]
-
-    def numbered(self, name: str, arity: int, what: str) -> int:
-        found = [x for (x,) in self.get(name, arity)]
-        if not found or found != list(range(1, len(found) + 1)):
-            listing = ", ".join(str(x) for x in found) or "none"
-            raise self.error(f"{name}/1 must number the {what} 1..N, found {listing}")
-        if len(found) < 2:
-            raise self.error(f"a chain needs at least 2 {what}, found {len(found)}")
-        return len(found)
-
-    def exact(self, name: str, expected: set[_Args], what: str) -> None:
-        found = set(self.get(name, len(next(iter(expected)))))
-        for args in sorted(found - expected):
-            raise self.error(
-                f"{_call(name, args)} does not belong here (expected {what})", name, args
-            )
-        for args in sorted(expected - found):
-            raise self.error(f"{_call(name, args)} is missing (expected {what})")
-
-    def initial(self, links: int, angles: list[int]) -> tuple[int, ...]:
-        per_link: dict[int, list[_Args]] = {}
-        for fact in self.get("hasAngle", 3):
-            link, angle, time = fact
-            if time != 0:
-                raise self.error(
-                    f"hasAngle({link},{angle},{time}): an instance gives the angles at time 0",
-                    "hasAngle",
-                    fact,
-                )
-            self.check_link(link, links, "hasAngle", fact)
-            self.check_angle(angle, angles, "hasAngle", fact)
-            per_link.setdefault(link, []).append(fact)
-        for link in range(1, links + 1):
-            if link not in per_link:
-                raise self.error(f"link {link} has no initial angle (hasAngle({link},A,0))")
-            if len(per_link[link]) > 1:
-                first, second = self.in_file_order("hasAngle", per_link[link])[:2]
-                raise self.error(
-                    f"link {link} has two initial angles, {first[1]} and {second[1]}",
-                    "hasAngle",
-                    second,
-                )
-        return tuple(per_link[link][0][1] for link in range(1, links + 1))
-
-    def goal(self, links: int, angles: list[int]) -> tuple[int | None, ...]:
-        per_link: dict[int, list[_Args]] = {}
-        for fact in self.get("goal", 2):
-            link, angle = fact
-            self.check_link(link, links, "goal", fact)
-            self.check_angle(angle, angles, "goal", fact)
-            per_link.setdefault(link, []).append(fact)
-        for link, found in sorted(per_link.items()):
-            if len(found) > 1:
-                first, second = self.in_file_order("goal", found)[:2]
-                raise self.error(
-                    f"link {link} has two goals, {first[1]} and {second[1]}", "goal", second
-                )
-        return tuple(
-            per_link[link][0][1] if link in per_link else None for link in range(1, links + 1)
+            return None
+    expected = list(range(0, 360, granularity))
+    wrong = [a for a in found if a not in expected]
+    for angle in wrong:
+        facts.problem(
+            f"angle {angle} is not one of 0, {granularity}, ..., {360 - granularity} "
+            f"(granularity {granularity})",
+            "angles",
+            (angle,),
         )
+    missing = [a for a in expected if a not in found]
+    if missing:
+        facts.problem_at(
+            f"granularity {granularity} is not 360/n for the {len(found)} angles given "
+            f"(angles/1 lacks {', '.join(map(str, missing))})",
+            where,
+        )
+    return None if wrong or missing else found
 
-    def centre(self, links: int) -> int | None:
-        found = self.get("in_centre", 2)
-        for fact in found:
-            joint, time = fact
-            if time != 0:
-                raise self.error(
-                    f"in_centre({joint},{time}): an instance gives the state at time 0",
-                    "in_centre",
-                    fact,
+
+def _timemax(facts: Facts) -> int | None:
+    times = [t for (t,) in facts.get("time", 1)]
+    if not times:
+        facts.problem("no time/1 facts (the published format has 'time(0..timemax).')")
+        return None
+    if times != list(range(len(times))):
+        facts.problem(
+            f"time/1 must be 0..T, found {', '.join(str(t) for t in times)}", "time", (times[0],)
+        )
+        return None
+    return times[-1]
+
+
+def numbered(facts: Facts, name: str, what: str) -> int | None:
+    """The number ``N`` of facts ``name(1..N)``, ``N >= 2``; None (and a problem) otherwise."""
+    found = [x for (x,) in facts.get(name, 1)]
+    if not found or found != list(range(1, len(found) + 1)):
+        listing = ", ".join(str(x) for x in found) or "none"
+        facts.problem(f"{name}/1 must number the {what} 1..N, found {listing}")
+        return None
+    if len(found) < 2:
+        facts.problem(f"a chain needs at least 2 {what}, found {len(found)}")
+        return None
+    return len(found)
+
+
+def _checked(
+    facts: Facts, name: str, fact: _Args, link: int, links: int | None, angles: list[int] | None
+) -> bool:
+    """Whether ``fact`` names a link and an angle (a problem for each that it does not)."""
+    ok = True
+    if links is not None and not 1 <= link <= links:
+        facts.problem(f"{_call(name, fact)}: {link} is not a link 1..{links}", name, fact)
+        ok = False
+    angle = fact[1]
+    if angles is not None and angle not in angles:
+        granularity = angles[1] - angles[0]
+        why = (
+            f"not a multiple of the granularity {granularity}"
+            if angle % granularity
+            else f"angles/1 are 0..{angles[-1]}"
+        )
+        facts.problem(f"{_call(name, fact)}: {angle} is not an angle ({why})", name, fact)
+        ok = False
+    return ok
+
+
+def _initial(facts: Facts, links: int | None, angles: list[int] | None) -> tuple[int, ...] | None:
+    per_link: dict[int, list[_Args]] = {}
+    rejected: set[int] = set()
+    for fact in facts.get("hasAngle", 3):
+        link, angle, time = fact
+        if time != 0:
+            facts.problem(
+                f"hasAngle({link},{angle},{time}): an instance gives the angles at time 0",
+                "hasAngle",
+                fact,
+            )
+            rejected.add(link)
+        elif _checked(facts, "hasAngle", fact, link, links, angles):
+            per_link.setdefault(link, []).append(fact)
+        else:
+            rejected.add(link)
+    if links is None:
+        return None
+    for link in range(1, links + 1):
+        if link not in per_link:
+            if link in rejected:
+                continue  # its only facts are wrong, and said so
+            facts.problem(f"link {link} has no initial angle (hasAngle({link},A,0))")
+        elif len(per_link[link]) > 1:
+            first, *others = facts.in_file_order("hasAngle", per_link[link])
+            for other in others:
+                facts.problem(
+                    f"link {link} has two initial angles, {first[1]} and {other[1]}",
+                    "hasAngle",
+                    other,
                 )
-            if not 1 <= joint < links:
-                raise self.error(f"in_centre({joint},0): {joint} is not a joint", "in_centre", fact)
+    if any(len(per_link.get(link, ())) != 1 for link in range(1, links + 1)):
+        return None
+    return tuple(per_link[link][0][1] for link in range(1, links + 1))
+
+
+def _goal(facts: Facts, links: int | None, angles: list[int] | None) -> tuple[int | None, ...]:
+    per_link: dict[int, list[_Args]] = {}
+    for fact in facts.get("goal", 2):
+        if _checked(facts, "goal", fact, fact[0], links, angles):
+            per_link.setdefault(fact[0], []).append(fact)
+    for link, found in sorted(per_link.items()):
         if len(found) > 1:
-            first, second = self.in_file_order("in_centre", found)[:2]
-            raise self.error(
-                f"two joints in the centre at time 0, {first[0]} and {second[0]}",
-                "in_centre",
-                second,
-            )
-        return found[0][0] if found else None
-
-    def in_file_order(self, name: str, facts: list[_Args]) -> list[_Args]:
-        """``facts`` in the order of the file, so that a duplicate is the later one."""
-        return sorted(facts, key=lambda args: (self.at_fact(name, args), args))
-
-    def check_link(self, link: int, links: int, name: str, fact: _Args) -> None:
-        if not 1 <= link <= links:
-            raise self.error(f"{_call(name, fact)}: {link} is not a link 1..{links}", name, fact)
-
-    def check_angle(self, angle: int, angles: list[int], name: str, fact: _Args) -> None:
-        if angle not in angles:
-            raise self.error(
-                f"{_call(name, fact)}: {angle} is not an angle of angles/1", name, fact
-            )
+            first, *others = facts.in_file_order("goal", found)
+            for other in others:
+                facts.problem(
+                    f"link {link} has two goals, {first[1]} and {other[1]}", "goal", other
+                )
+    return tuple(
+        per_link[link][0][1] if link in per_link else None for link in range(1, (links or 0) + 1)
+    )

@@ -9,7 +9,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import TypeAlias
 
-from macrogen.domains.articulated.instance import Instance, SimpleInstance
+from macrogen.domains.articulated.instance import GRIPPERS, Instance, SimpleInstance
 
 SIMPLE_ACTIONS: Mapping[str, int] = {"changeAngleF": 4}
 """The simple model's action and its number of arguments."""
@@ -21,8 +21,6 @@ EXTENDED_ACTIONS: Mapping[str, int] = {
     "release_links": 5,
 }
 """The extended model's actions and their numbers of arguments."""
-
-GRIPPERS = (0, 1)
 
 
 @dataclass(frozen=True)
@@ -61,7 +59,14 @@ def initial_state(inst: Instance) -> State:
     """The state at time 0."""
     if isinstance(inst, SimpleInstance):
         return SimpleState(inst.initial)
-    return ExtendedState(inst.initial, inst.centre, frozenset(GRIPPERS), frozenset(), frozenset())
+    holding = {gripper for gripper, _ in inst.grasped}
+    return ExtendedState(
+        inst.initial,
+        inst.centre,
+        frozenset(GRIPPERS) - holding,
+        frozenset(inst.grasped),
+        frozenset(link for _, link in inst.grasped),
+    )
 
 
 def goal_reached(inst: Instance, state: State) -> bool:

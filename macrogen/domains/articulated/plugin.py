@@ -1,0 +1,159 @@
+"""The articulated object as a domain plugin (:class:`macrogen.domains.DomainPlugin`).
+
+In: instance files (the published format, ``.lp`` or ``.asp``), plan files, options. Out: the
+plugin's verdicts (:class:`~macrogen.domains.InstanceCheck`,
+:class:`~macrogen.domains.PlanCheck`), bounds, optima, pictures and execution reports.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Collection, Sequence
+from pathlib import Path
+from typing import cast
+
+from macrogen.domains import InstanceCheck, PlanCheck, Problem
+from macrogen.domains.articulated.instance import (
+    ExtendedInstance,
+    Instance,
+    Model,
+    SimpleInstance,
+)
+from macrogen.domains.articulated.io import check_text, parse_instance
+from macrogen.domains.articulated.optima import instance_lower_bound, optimum
+from macrogen.domains.articulated.replay import replay_file
+from macrogen.domains.articulated.states import (
+    EXTENDED_ACTIONS,
+    SIMPLE_ACTIONS,
+    goal_reached,
+    initial_state,
+)
+from macrogen.errors import InputError, SourceLocation
+from macrogen.fileio import read_text
+
+__all__ = ["PLUGIN", "ArticulatedPlugin", "check_instance", "describe", "lower_bound"]
+
+_SNIFF = re.compile(r"\bhasAngle\s*\(")
+
+
+def check_instance(path: str, model: Model | None = None) -> tuple[Instance | None, InstanceCheck]:
+    """Every problem of an instance file, and whether its goal already holds."""
+    text = read_text(path, "instance file")
+    inst, problems = check_text(text, path, model)
+    if inst is None:
+        if not problems:  # cannot happen: no instance means some problem was recorded
+            problems = [Problem(SourceLocation(path), "not an instance")]
+        return None, InstanceCheck(path, "articulated", model, tuple(problems))
+    holds = goal_reached(inst, initial_state(inst))
+    return inst, InstanceCheck(path, "articulated", inst.model, (), holds, describe(inst))
+
+
+def describe(inst: Instance) -> str:
+    """An instance in a few words."""
+    goals = inst.goal_links
+    on = f"all {inst.links} links" if len(goals) == inst.links else f"links {_list(goals)}"
+    parts = [f"{inst.model} model", f"{inst.links} links", f"{inst.angle_count} angles"]
+    if isinstance(inst, ExtendedInstance):
+        centre = "no joint" if inst.centre is None else f"joint {inst.centre}"
+        parts.append(f"{centre} in the centre")
+        if inst.held:
+            held = sorted(link for _, link in inst.grasped)
+            parts.append(f"links {held[0]} and {held[1]} in hand")
+    tail = f", goals on {on}" if goals else ", no goal"
+    return ", ".join(parts) + tail
+
+
+def _list(values: Sequence[int]) -> str:
+    return ", ".join(map(str, values))
+
+
+def lower_bound(
+    source: str | os.PathLike[str] | Instance,
+    macro_length: int = 1,
+    actions: Collection[tuple[str, int]] | None = None,
+) -> int | None:
+    """An admissible lower bound of the optimal horizon, or None when it does not apply.
+
+    Parameters
+    ----------
+    source:
+        An instance, or the path of an instance file. A file that is not an articulated-object
+        instance (another domain, not readable, or inconsistent) gives None.
+    macro_length:
+        The most simple actions one step of the encoding can perform (1 for the base
+        encodings; the length of the longest macro for a macro encoding). A plan of ``h``
+        steps performs at most ``h * macro_length`` actions, so the bound on actions is
+        divided by it, rounding up.
+    actions:
+        The encoding's simple actions as (name, number of arguments without the step), macros
+        left out. When given, the bound holds only if they are the model's own actions: an
+        encoding with other actions (a macro that is not declared as one, say) gets None,
+        since a step of it may do more than one of the model's actions.
+
+    Returns
+    -------
+    int or None
+        Simple model: the exact optimum (the closed form). Extended model: the cheap
+        admissible bound :func:`~macrogen.domains.articulated.extended_lower_bound`.
+    """
+    if macro_length < 1:
+        raise ValueError(f"a step performs at least one action, not {macro_length}")
+    if isinstance(source, SimpleInstance | ExtendedInstance):
+        inst: Instance = source
+    else:
+        try:
+            text = Path(source).read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError):
+            return None
+        if not _SNIFF.search(text):
+            return None
+        try:
+            inst = parse_instance(text, os.fspath(source))
+        except InputError:
+            return None
+    if actions is not None:
+        known = SIMPLE_ACTIONS if isinstance(inst, SimpleInstance) else EXTENDED_ACTIONS
+        if any(known.get(name) != arity for name, arity in actions):
+            return None
+    return -(-instance_lower_bound(inst) // macro_length)
+
+
+class ArticulatedPlugin:
+    """The articulated-object domain behind the :class:`~macrogen.domains.DomainPlugin` seam."""
+
+    name = "articulated"
+    variants: tuple[str, ...] = ("simple", "extended")
+
+    def recognises(self, text: str) -> bool:
+        """Both models state the links' angles with ``hasAngle/3``; nothing else is asked."""
+        return _SNIFF.search(text) is not None
+
+    def check(self, path: str, variant: str | None = None) -> InstanceCheck:
+        if variant is not None and variant not in self.variants:
+            raise InputError(f"unknown model {variant!r} (simple or extended)")
+        return check_instance(path, cast(Model | None, variant))[1]
+
+    def read(self, path: str) -> Instance:
+        inst, verdict = check_instance(path)
+        if inst is None:
+            first = verdict.problems[0]
+            more = len(verdict.problems) - 1
+            tail = f" (and {more} more problem{'s' * (more > 1)}: macrogen validate {path})"
+            raise InputError(first.message + (tail if more else ""), first.location)
+        return inst
+
+    def lower_bound(
+        self, path: str, macro_length: int, actions: Collection[tuple[str, int]] | None
+    ) -> int | None:
+        return lower_bound(path, macro_length, actions)
+
+    def optimum(self, path: str) -> int | None:
+        return optimum(self.read(path))
+
+    def replay(self, path: str, plan_path: str) -> PlanCheck:
+        return replay_file(self.read(path), plan_path)
+
+
+
+PLUGIN = ArticulatedPlugin()
