@@ -2,7 +2,8 @@
 
 Parse ``saes.lp``, compose ``paper.macros``, write the macro encoding, generate an instance of
 the articulated-object domain, and plan it with SAES and with MAES side by side; the macro
-plan is expanded into simple actions and both plans are replayed by the reference simulator.
+plan is expanded into simple actions and both plans are replayed by the reference simulator;
+the MAES plan is drawn (``--picture``, when matplotlib is installed).
 """
 
 from __future__ import annotations
@@ -37,6 +38,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--angles", type=int, default=4)
     p.add_argument("--seed", type=int, default=3)
     p.add_argument("--timeout", type=float, default=120.0, help="per plan, seconds")
+    p.add_argument(
+        "--picture",
+        default=None,
+        metavar="FILE",
+        help="where to draw the MAES plan (.svg, .png, .gif; default OUT/plan.svg)",
+    )
     p.set_defaults(run=run)
 
 
@@ -147,5 +154,31 @@ def run(args: argparse.Namespace) -> int:
         _say(f"   {name}: {verdict}")
         if not check.ok:
             status = 1
-    _say(f"\nFiles in {out}/: maes.lp, instance.lp. Next: docs/cli.md, README.md.")
+    written = "maes.lp, instance.lp"
+    if maes_plan.solved:
+        picture = args.picture or str(out / "plan.svg")
+        drawn = _draw(str(instance), maes_plan, picture)
+        if drawn:
+            written += ", plan.svg" if args.picture is None else ""
+    _say(f"\nFiles in {out}/: {written}. Next: docs/cli.md, README.md.")
     return status
+
+
+def _draw(instance: str, result: Plan, picture: str) -> bool:
+    """Step 8: the MAES plan drawn, one frame per step (when matplotlib is there)."""
+    import json
+    import tempfile
+
+    try:
+        from macrogen.domains.pictures import check_output
+
+        check_output(picture)
+    except InputError as err:
+        _say(f"\n8. Draw the MAES plan: skipped ({err})")
+        return False
+    with tempfile.TemporaryDirectory(prefix="macrogen-demo-") as tmp:
+        plan_file = Path(tmp) / "plan.json"
+        plan_file.write_text(json.dumps([s.to_json() for s in result.steps]), encoding="utf-8")
+        frames = articulated.PLUGIN.draw(instance, str(plan_file), picture)
+    _say(f"\n8. Draw the MAES plan, one frame per step ({frames} frames): {picture}")
+    return True

@@ -56,6 +56,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="set a #const of the program, like clingo's -c (repeatable)",
     )
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    p.add_argument(
+        "--show",
+        metavar="FILE",
+        help="draw the plan found, one frame per step (.svg, .png: a grid; .gif: an animation)",
+    )
     p.set_defaults(run=run)
 
 
@@ -94,6 +99,12 @@ def _checked(instances: list[str]) -> list[tuple[str, DomainPlugin]]:
 
 def run(args: argparse.Namespace) -> int:
     known = _checked(args.instance)
+    if args.show:
+        if not known:
+            raise InputError("--show: no domain plugin knows the instance, so none can draw it")
+        from macrogen.domains.pictures import check_output
+
+        check_output(args.show)
     result = plan(
         [args.encoding, *args.add],
         args.instance,
@@ -107,12 +118,26 @@ def run(args: argparse.Namespace) -> int:
         constants=_constants(args.const),
         lower_bound=lower_bound if known else None,
     )
+    if args.show and result.solved:
+        _show(result, *known[0], args.show)
+    elif args.show:
+        print(f"macrogen plan: no plan, so nothing drawn to {args.show}", file=sys.stderr)
     if args.json:
         json.dump(result.to_json(), sys.stdout)
         sys.stdout.write("\n")
     else:
         sys.stdout.write(render(result))
     return result.exit_status
+
+
+def _show(result: Plan, instance: str, plugin: DomainPlugin, out: str) -> None:
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory(prefix="macrogen-show-") as tmp:
+        plan_file = Path(tmp) / "plan.json"
+        plan_file.write_text(json.dumps([s.to_json() for s in result.steps]), encoding="utf-8")
+        plugin.draw(instance, str(plan_file), out)
 
 
 def render(result: Plan) -> str:

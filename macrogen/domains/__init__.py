@@ -16,6 +16,8 @@ A plugin (the :class:`DomainPlugin` protocol) offers, for instance files of its 
 - ``optimum(path)``: the exact optimum in simple actions, where the domain knows it;
 - ``replay(path, plan_path)``: a plan file replayed in the domain's simulator (a
   :class:`PlanCheck`);
+- ``draw(path, plan_path, out)``: a picture of the instance, or one frame per plan step;
+- ``execute(...)``: plan, act in a simulated world with faults, observe, re-plan.
 
 The one plugin so far is the articulated object (:mod:`macrogen.domains.articulated`).
 Plugins are imported only when an instance file is looked at:
@@ -28,7 +30,7 @@ from __future__ import annotations
 
 import importlib
 import os
-from collections.abc import Collection
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -147,6 +149,18 @@ class DomainPlugin(Protocol):
     def optimum(self, path: str) -> int | None: ...
 
     def replay(self, path: str, plan_path: str) -> PlanCheck: ...
+
+    def draw(self, path: str, plan_path: str | None, out: str) -> int: ...
+
+    def execute(
+        self,
+        encoding: Sequence[str],
+        path: str,
+        *,
+        faults: int,
+        seed: int,
+        plan_options: dict[str, Any],
+    ) -> Any: ...
 
 
 def plugins() -> list[DomainPlugin]:

@@ -11,7 +11,7 @@ import os
 import re
 from collections.abc import Collection, Sequence
 from pathlib import Path
-from typing import cast
+from typing import Any, cast
 
 from macrogen.domains import InstanceCheck, PlanCheck, Problem
 from macrogen.domains.articulated.instance import (
@@ -154,6 +154,25 @@ class ArticulatedPlugin:
     def replay(self, path: str, plan_path: str) -> PlanCheck:
         return replay_file(self.read(path), plan_path)
 
+    def draw(self, path: str, plan_path: str | None, out: str) -> int:
+        from macrogen.domains.articulated.pictures import draw_files
+
+        return draw_files(self.read(path), plan_path, out)
+
+    def execute(
+        self,
+        encoding: Sequence[str],
+        path: str,
+        *,
+        faults: int,
+        seed: int,
+        plan_options: dict[str, Any],
+    ) -> Any:
+        from macrogen.domains.articulated.execution import execute_files
+
+        return execute_files(
+            list(encoding), self.read(path), faults=faults, seed=seed, plan_options=plan_options
+        )
 
 
 PLUGIN = ArticulatedPlugin()
