@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from macrogen.bench.store import Store
+from macrogen.bench.store import Record, Store
 from macrogen.errors import InputError
 from macrogen.fileio import write_atomic
 from macrogen.report import (
@@ -50,6 +50,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar="NAME,...",
         help="these encodings, in this order (default: all, in the order first benchmarked)",
     )
+    parser.add_argument(
+        "--scatter",
+        metavar="A,B",
+        help="compare two encodings instance by instance: times and plan-length ratios B/A "
+        "(markdown, csv, json) instead of the tables; --plot draws the scatter plot",
+    )
     parser.add_argument("--mode", help="only runs of this planning mode")
     parser.add_argument("--timeout", type=float, metavar="S", help="only runs with this timeout")
     parser.set_defaults(run=run)
@@ -59,17 +65,36 @@ def run(args: argparse.Namespace) -> int:
     if args.format not in FORMATS:
         raise InputError(f"unknown format {args.format!r} (expected one of {', '.join(FORMATS)})")
     wanted = [n.strip() for n in args.encodings.split(",") if n.strip()] if args.encodings else None
+    if args.scatter:
+        wanted = [n.strip() for n in args.scatter.split(",") if n.strip()]
     with Store.open_existing(args.db) as store:
         records, order = store.records(), store.encoding_order()
     columns, chosen, notes = select_records(
         records, order, encodings=wanted, mode=args.mode, timeout=args.timeout
     )
+    if args.scatter:
+        return _scatter(args, chosen, notes)
     summary = summarise(chosen, columns, notes)
     text = render(summary, args.format)
     if args.plot:
         figure = cactus_figure(cactus_series(chosen, columns), summary.timeouts, log_y=args.log_y)
         save_cactus(figure, args.plot)
     for note in summary.notes:
+        print(f"macrogen report: note: {note}", file=sys.stderr)
+    if args.output:
+        write_atomic(args.output, text)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def _scatter(args: argparse.Namespace, chosen: list[Record], notes: list[str]) -> int:
+    from macrogen.report_plots import report_hook
+
+    text, figure, more = report_hook(chosen, args.scatter, args.format)
+    if args.plot:
+        save_cactus(figure(), args.plot)
+    for note in [*notes, *more]:
         print(f"macrogen report: note: {note}", file=sys.stderr)
     if args.output:
         write_atomic(args.output, text)
