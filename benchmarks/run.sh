@@ -60,6 +60,8 @@ macros() {
   # the bound alone with the macros (no symmetry breaking): optimal in macro steps of maes.lp
   bench $db incremental "--start-horizon auto --const setup=1" "maes-bound=$G/maes.lp+$B/saes_bound.lp" $INST/macros-ext
   "$M" report --db $db --format markdown --output $OUT/macros-report.md --plot $OUT/macros-cactus.png --log-y
+  "$M" report --db $db --scatter saes,maes --plot $OUT/macros-scatter.png > /dev/null
+  "$M" report --db $db --scatter saes-best,maes-bound --plot $OUT/macros-scatter-best.png > /dev/null
 }
 
 study() {
