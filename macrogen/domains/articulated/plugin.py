@@ -13,7 +13,7 @@ from collections.abc import Collection, Sequence
 from pathlib import Path
 from typing import Any, cast
 
-from macrogen.domains import InstanceCheck, PlanCheck, Problem
+from macrogen.domains import DomainPlugin, InstanceCheck, PlanCheck, Problem
 from macrogen.domains.articulated.instance import (
     ExtendedInstance,
     Instance,
@@ -175,4 +175,4 @@ class ArticulatedPlugin:
         )
 
 
-PLUGIN = ArticulatedPlugin()
+PLUGIN: DomainPlugin = ArticulatedPlugin()  # mypy checks that it is one
