@@ -2,7 +2,8 @@
 
 Parse ``saes.lp``, compose ``paper.macros``, write the macro encoding, generate an instance of
 the articulated-object domain, and plan it with SAES and with MAES side by side; the macro
-plan is expanded into simple actions and both plans are replayed by the reference simulator.
+plan is expanded into simple actions and both plans are replayed by the reference simulator;
+the MAES plan is drawn (``--picture``, when matplotlib is installed).
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import sys
 import time
 from pathlib import Path
 
-from macrogen.domains import articulated
+from macrogen.domains import articulated, lower_bound
 from macrogen.errors import InputError
 from macrogen.fileio import write_atomic
 from macrogen.pipeline import compile_macros
@@ -24,7 +25,7 @@ BOUND = "encodings/base/saes_bound.lp"
 MACROS = "encodings/macros/paper.macros"
 
 
-def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "demo",
         help="the pipeline on the shipped encodings and a generated instance",
@@ -37,6 +38,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--angles", type=int, default=4)
     p.add_argument("--seed", type=int, default=3)
     p.add_argument("--timeout", type=float, default=120.0, help="per plan, seconds")
+    p.add_argument(
+        "--picture",
+        default=None,
+        metavar="FILE",
+        help="where to draw the MAES plan (.svg, .png, .gif; default OUT/plan.svg)",
+    )
     p.set_defaults(run=run)
 
 
@@ -88,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
     ((rel, inst),) = articulated.generate("extended", [args.links], [args.angles], 1, args.seed)
     instance = out / "instance.lp"
     write_atomic(instance, articulated.write_instance(inst))
-    optimum = articulated.extended_optimum(inst)
+    optimum = articulated.optimum(inst)
     _say(
         f"\n4. Generate an object of {args.links} links at {args.angles} angles: {instance} "
         f"(its optimum, by the domain's own dynamic program: {optimum} simple steps)"
@@ -112,6 +119,7 @@ def run(args: argparse.Namespace) -> int:
             start_horizon="auto",
             timeout=args.timeout,
             constants=constants,
+            lower_bound=lower_bound,
         )
         results.append((name, result, time.monotonic() - t0))
     _say(f"   {'':6}{'status':>9}{'steps':>7}{'simple steps':>14}{'time':>9}{'optimal':>9}")
@@ -146,5 +154,31 @@ def run(args: argparse.Namespace) -> int:
         _say(f"   {name}: {verdict}")
         if not check.ok:
             status = 1
-    _say(f"\nFiles in {out}/: maes.lp, instance.lp. Next: docs/cli.md, README.md.")
+    written = "maes.lp, instance.lp"
+    if maes_plan.solved:
+        picture = args.picture or str(out / "plan.svg")
+        drawn = _draw(str(instance), maes_plan, picture)
+        if drawn:
+            written += ", plan.svg" if args.picture is None else ""
+    _say(f"\nFiles in {out}/: {written}. Next: docs/cli.md, README.md.")
     return status
+
+
+def _draw(instance: str, result: Plan, picture: str) -> bool:
+    """Step 8: the MAES plan drawn, one frame per step (when matplotlib is there)."""
+    import json
+    import tempfile
+
+    try:
+        from macrogen.domains.pictures import check_output
+
+        check_output(picture)
+    except InputError as err:
+        _say(f"\n8. Draw the MAES plan: skipped ({err})")
+        return False
+    with tempfile.TemporaryDirectory(prefix="macrogen-demo-") as tmp:
+        plan_file = Path(tmp) / "plan.json"
+        plan_file.write_text(json.dumps([s.to_json() for s in result.steps]), encoding="utf-8")
+        frames = articulated.PLUGIN.draw(instance, str(plan_file), picture)
+    _say(f"\n8. Draw the MAES plan, one frame per step ({frames} frames): {picture}")
+    return True

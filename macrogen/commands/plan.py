@@ -6,11 +6,12 @@ import argparse
 import json
 import sys
 
+from macrogen.domains import DomainPlugin, find_plugin, lower_bound
 from macrogen.errors import InputError
 from macrogen.plan import MODES, Plan, plan
 
 
-def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "plan",
         help="find a plan of least length (fewest steps)",
@@ -55,6 +56,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="set a #const of the program, like clingo's -c (repeatable)",
     )
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    p.add_argument(
+        "--show",
+        metavar="FILE",
+        help="draw the plan found, one frame per step (.svg, .png: a grid; .gif: an animation)",
+    )
     p.set_defaults(run=run)
 
 
@@ -80,7 +86,25 @@ def _constants(items: list[str]) -> dict[str, str]:
     return out
 
 
+def _checked(instances: list[str]) -> list[tuple[str, DomainPlugin]]:
+    """The instances a domain plugin knows, each checked: an inconsistent one is refused."""
+    known = []
+    for path in instances:
+        plugin = find_plugin(path)
+        if plugin is not None:
+            plugin.read(path)  # the first problem, with a count of the others
+            known.append((path, plugin))
+    return known
+
+
 def run(args: argparse.Namespace) -> int:
+    known = _checked(args.instance)
+    if args.show:
+        if not known:
+            raise InputError("--show: no domain plugin knows the instance, so none can draw it")
+        from macrogen.domains.pictures import check_output
+
+        check_output(args.show)
     result = plan(
         [args.encoding, *args.add],
         args.instance,
@@ -92,13 +116,28 @@ def run(args: argparse.Namespace) -> int:
         threads=args.threads,
         configuration=args.config,
         constants=_constants(args.const),
+        lower_bound=lower_bound if known else None,
     )
+    if args.show and result.solved:
+        _show(result, *known[0], args.show)
+    elif args.show:
+        print(f"macrogen plan: no plan, so nothing drawn to {args.show}", file=sys.stderr)
     if args.json:
         json.dump(result.to_json(), sys.stdout)
         sys.stdout.write("\n")
     else:
         sys.stdout.write(render(result))
     return result.exit_status
+
+
+def _show(result: Plan, instance: str, plugin: DomainPlugin, out: str) -> None:
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory(prefix="macrogen-show-") as tmp:
+        plan_file = Path(tmp) / "plan.json"
+        plan_file.write_text(json.dumps([s.to_json() for s in result.steps]), encoding="utf-8")
+        plugin.draw(instance, str(plan_file), out)
 
 
 def render(result: Plan) -> str:

@@ -12,7 +12,8 @@ the external ``query(h)``. Both solve macrogen's internal form of the encoding.
 
 A plan found at horizon h is optimal when every smaller horizon from the start was refuted,
 and the start horizon is 0 or an admissible lower bound (``start_horizon="auto"`` asks the
-domain modules for one); its length counts the steps that hold an action, so an encoding
+``lower_bound`` provider the caller passes, a domain plugin's; without one it starts at 0);
+its length counts the steps that hold an action, so an encoding
 whose first step is idle by design (``T > 0``) gets the number of its actions.
 ``satisficing`` returns the first plan of a growing horizon schedule instead (:mod:`.search`),
 idle steps dropped. A multi-shot program's ``imax`` bounds the horizon and ``imin`` starts it.
@@ -20,7 +21,7 @@ idle steps dropped. A multi-shot program's ``imax`` bounds the horizon and ``imi
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -37,6 +38,7 @@ from macrogen.plan.search import Found, optimal, satisficing
 __all__ = [
     "EXIT_STATUS",
     "MODES",
+    "LowerBound",
     "Plan",
     "PlanStatus",
     "PlanStep",
@@ -49,6 +51,11 @@ __all__ = [
 
 MODES = ("incremental", "restart")
 DEFAULT_BOUND = 256
+
+LowerBound = Callable[[str, int, Sequence[tuple[str, int]]], int | None]
+"""A lower-bound provider: (instance file, the most simple actions a step performs, the
+encoding's simple actions as (name, arguments without the step)) -> an admissible bound on
+the number of steps, or None (see :func:`macrogen.domains.lower_bound`)."""
 
 
 def plan(
@@ -65,8 +72,12 @@ def plan(
     constants: dict[str, str] | None = None,
     program: Program | None = None,
     dialects: Sequence[str] | None = None,
+    lower_bound: LowerBound | None = None,
 ) -> Plan:
-    """Plan with ``encoding`` (one file or several) on ``instance`` (one or several files)."""
+    """Plan with ``encoding`` (one file or several) on ``instance`` (one or several files).
+
+    ``lower_bound`` gives the bound that ``start_horizon="auto"`` starts from (and that the
+    plan reports); without it there is none and "auto" starts at 0."""
     if mode not in MODES:
         raise InputError(f"unknown mode '{mode}' (expected one of {', '.join(MODES)})")
     if threads < 1:
@@ -75,7 +86,7 @@ def plan(
         raise InputError(f"the timeout must be positive, not {timeout:g}")
     deadline = Deadline(timeout)
     prog = program or load_program(encoding, instance, dialects)
-    lower = _lower_bound(prog)  # reported whatever the start: how far a plan may be off
+    lower = _lower_bound(prog, lower_bound)  # reported whatever the start: how far off
     start, bound = _horizons(prog, start_horizon, max_horizon, lower)
     options = _options(prog, threads, configuration, constants)
     try:
@@ -185,14 +196,14 @@ def _atoms_of(prog: Program, found: Found, h: int) -> list[tuple[str, tuple[Any,
     return out
 
 
-def _lower_bound(program: Program) -> int | None:
-    from macrogen.domains import lower_bound
-
+def _lower_bound(program: Program, provider: LowerBound | None) -> int | None:
+    if provider is None:
+        return None
     # the bound counts the model's own actions: macros (declared by the emitter's %@macro
     # comments) are left out here and divide it; any other action voids it
     simple = [(name, arity - 1) for name, arity in program.actions if name not in program.macros]
     for f in program.instance_files:
-        lb = lower_bound(f, program.max_macro_length, actions=simple)
+        lb = provider(f, program.max_macro_length, simple)
         if lb is not None:
             return lb
     return None
