@@ -19,11 +19,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from macrogen._version import __version__
-from macrogen.asp import parse_sources
+from macrogen.asp import SourceStatement, parse_sources
 from macrogen.compose import Composition
-from macrogen.errors import CompositionError
+from macrogen.errors import CompositionError, SourceLocation
 from macrogen.fileio import read_text
-from macrogen.incremental import to_multishot
+from macrogen.incremental import PARAM, place_rule, to_multishot
 from macrogen.model import (
     NOT,
     POS,
@@ -45,9 +45,12 @@ from macrogen.model import (
     Sym,
     Term,
     Var,
+    map_rule,
+    map_terms,
 )
-from macrogen.parse.dialects import writer_for
-from macrogen.timing import analyse
+from macrogen.parse.dialects import Convention, MultiShot, writer_for
+from macrogen.timing import ACTION, STATE, TimeModel, analyse
+from macrogen.walk import map_atoms
 
 __all__ = ["emit"]
 
@@ -78,6 +81,14 @@ def emit(
     body = writer.base(texts) + writer.sections()
     intro = _intro(domain, compositions, only_macros, header)
     text = intro + body
+    if incremental and (writer.multishot or writer.back.horizon_offset or writer.back.action_shift):
+        if writer.multishot:
+            return text  # already the user's multi-shot form
+        raise CompositionError(
+            f"--incremental derives the multi-shot form of an encoding in macrogen's own "
+            f"convention; {domain.files[0]} is written in another ({domain.convention}): "
+            "write its macro encoding in its own one-shot form (without --incremental)"
+        )
     if not incremental:
         return text
     parsed = parse_sources([(name, text)])
@@ -135,6 +146,8 @@ class _Writer:
         self.frame_extra: dict[int, list[BodyLit]] = {}
         self.delete_rules: dict[str, list[Rule]] = {}
         self.back = writer_for(domain)
+        self._tm: TimeModel | None = None
+        self._names = {sec.name for sec in self.macros}
         # the predicates the macro encoding adds, all of the step: written like actions
         self.new: set[tuple[str, int]] = set()
         for sec in self.macros:
@@ -142,9 +155,49 @@ class _Writer:
             self.new.update((sig.name, sig.arity) for sig in sec.comp.aux)
         self._plan_deletes()
 
+    @property
+    def multishot(self) -> MultiShot | None:
+        conv = self.d.convention
+        return conv.multishot if isinstance(conv, Convention) else None
+
     def _text(self, rule: Rule) -> str:
-        """An internal rule as the encoding's own convention writes it."""
-        return str(self.back.rule(rule, self.new))
+        """An internal rule as the encoding's own convention writes it (for a multi-shot
+        program: in the part it belongs to, without the part's header)."""
+        if self.multishot is None:
+            return str(self.back.rule(rule, self.new))
+        return "\n".join(str(r) for _, r in self._placed(rule))
+
+    def _placed(self, rule: Rule) -> list[tuple[str, Rule]]:
+        """An internal rule placed into the user's parts (base, step(t), check(t))."""
+        ms = self.multishot
+        assert ms is not None
+        placed = place_rule(rule, "T", self._time_model(), _origin(rule))
+        out = []
+        for part, r in placed:
+            r = map_atoms(r, lambda a: self.back.atom(a, self.new))
+            param = ms.step_param if part == "step" else ms.check_param
+            if param and param != PARAM:
+                r = map_rule(r, lambda t, p=param: _renamed_param(t, p))
+            out.append((part, r))
+        return out
+
+    def _time_model(self) -> TimeModel:
+        if self._tm is None:
+            d = self.d
+            positions = {(n, a): i for n, a, i in d.time_positions}
+            positions.update({k: k[1] - 1 for k in self.new})
+            state = {(f.name, f.arity) for f in (*d.fluents, *d.derived)}
+            levels = {k: (STATE if k in state else ACTION) for k in positions}
+            actions = {(a.name, a.arity + 1): SourceLocation("<macro>") for a in d.actions}
+            actions.update({k: SourceLocation("<macro>") for k in self.new if k[0] in self._names})
+            self._tm = TimeModel(
+                horizon=d.horizon,
+                time_pred=d.time_pred,
+                positions=positions,
+                actions=actions,
+                levels=levels,
+            )
+        return self._tm
 
     # -- literals ------------------------------------------------------------------------------
 
@@ -410,10 +463,29 @@ class _Writer:
         rules.extend(sec.comp.rules)
         for c in a.constraints:
             rules.append(Rule(None, (Lit(sec.atom), *(self._timed(b) for b in c.body))))
-        lines.extend(self._text(r) for r in _unique(rules))
+        if self.multishot is None:
+            lines.extend(self._text(r) for r in _unique(rules))
+        else:
+            lines.extend(self._parts([p for r in _unique(rules) for p in self._placed(r)]))
         if show:
             lines.append(f"#show {m.name}/{len(a.params) + 1}.")
         return "\n".join(lines) + "\n"
+
+    def _parts(self, placed: list[tuple[str, Rule]]) -> list[str]:
+        """Placed rules under their parts' headers, in the user's parameter names."""
+        ms = self.multishot
+        assert ms is not None
+        out: list[str] = []
+        for part in ("base", "step", "check"):
+            rules = [str(r) for p, r in placed if p == part]
+            if not rules:
+                continue
+            param = ms.step_param if part == "step" else ms.check_param
+            out.append(
+                f"#program {part}." if part == "base" else f"#program {part}({param or PARAM})."
+            )
+            out.extend(rules)
+        return out
 
 
 # ---------------------------------------------------------------------------------------------
@@ -455,3 +527,14 @@ def _offset(text: str, s: Statement) -> int:
     if text[start : start + len(s.text)] != s.text:
         raise CompositionError("cannot find the statement in its file", s.location)
     return start
+
+
+def _origin(rule: Rule) -> SourceStatement:
+    """A statement for :func:`place_rule`'s messages (the rule's own place, if it has one)."""
+    where = rule.location or SourceLocation("<macro encoding>")
+    return SourceStatement("rule", str(rule), where, ("base", ()), rule=rule)
+
+
+def _renamed_param(t: Term, param: str) -> Term:
+    """``t`` with the incremental parameter ``t`` named as the user's parts name it."""
+    return map_terms(t, lambda x: Sym(param) if x == Sym(PARAM) else None)

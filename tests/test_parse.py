@@ -605,7 +605,12 @@ def test_choice_with_condition_and_bound() -> None:
     a = domain.actions[0]
     assert (a.params, [str(s) for s in a.static]) == (("X",), ["p(X)"])
     assert ([str(p) for p in a.pre], [str(p) for p in a.pre_neg]) == (["f(X)"], ["g(X)"])
-    assert str(a.choice_upper) == "1"
+    # the bound counts every a of the step: a constraint that a macro of a counts against
+    (choice,) = [s for s in domain.statements if s.role == Role.ACTION]
+    assert a.choice_upper is None
+    assert [str(r) for r in choice.extra] == [
+        ":- #count{ a(X) : a(X,T), p(X), f(X,T), not g(X,T) } > 1, time(T), T < timemax."
+    ]
 
 
 def test_choice_head_constants_become_parameters() -> None:

@@ -39,7 +39,11 @@ def run(args: argparse.Namespace) -> int:
                 sys.stdout.write(f"  binding  {note}\n")
             sys.stdout.write(action_text(c.macro.schema, compiled.domain) + "\n\n")
         kind = "macros only" if args.only_macros else "macros added"
-        form = "multi-shot" if args.incremental else "one-shot"
+        conv = compiled.domain.convention
+        multishot = getattr(conv, "multishot", None) is not None
+        form = "multi-shot" if args.incremental or multishot else "one-shot"
+        if str(conv) != "internal":
+            form += f", in the encoding's convention ({conv})"
         n = len(compiled.compositions)
         sys.stdout.write(f"wrote {args.out}: {n} macro{'s' if n != 1 else ''}, {kind}, {form}\n")
     return 0

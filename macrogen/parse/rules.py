@@ -28,7 +28,7 @@ from macrogen.model import (
 )
 from macrogen.parse.reading import TIME, Reading, Rul
 from macrogen.timing import key
-from macrogen.walk import atoms_of, fresh_name, rename_rule, rule_vars, subst_term
+from macrogen.walk import atoms_of, fresh_name, lit_vars, rename_rule, rule_vars, subst_term
 
 _KIND_ROLE = {
     "program": Role.PROGRAM,
@@ -89,15 +89,27 @@ def collect_rules(rd: Reading) -> None:
             rd.rules.append(Rul(i, part, s.location, timed_rule))
 
 
+def _bounds_the_step(head: Choice, rule: Rule) -> bool:
+    """``1 { move(D,P,T) : disk(D), peg(P) } 1 :- time(T).``: a bound on one action's
+    atoms of a step (every variable but the step's is the element's own), which a macro of
+    the step must count against too."""
+    if head.lower is None and head.upper is None:
+        return False
+    body_vars = {v for b in rule.body for v in lit_vars(b)} - {TIME}
+    element = head.elements[0]
+    return not (set(element.lit.vars()) & body_vars) and bool(set(element.lit.vars()) - {TIME})
+
+
 def split_choice(rd: Reading, rule: Rule) -> list[Rule]:
     """A choice over several actions as one choice rule per action and a constraint for the
     bounds: ``{ a(X,T) : p(X); b(X,T) : q(X) } 1 :- B.`` stands for ``{ a(X,T) : p(X) } :-
     B.``, ``{ b(X,T) : q(X) } :- B.`` and ``:- #count{ a(X) : a(X,T), p(X); b(X) : b(X,T),
     q(X) } > 1, B.`` (the same answer sets)."""
     head = rule.head
-    if not isinstance(head, Choice) or len(head.elements) < 2:
+    if not isinstance(head, Choice) or not any(rd.is_action(e.lit.atom) for e in head.elements):
         return [rule]
-    if sum(1 for e in head.elements if rd.is_action(e.lit.atom)) < 2:
+    actions = sum(1 for e in head.elements if rd.is_action(e.lit.atom))
+    if actions < 2 and not _bounds_the_step(head, rule):
         return [rule]
     out = [Rule(Choice((e,)), rule.body, rule.location) for e in head.elements]
     elements = tuple(
