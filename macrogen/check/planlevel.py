@@ -71,7 +71,9 @@ def _optimal_plans(s: Session, bound: int, info: dict[str, Any]) -> tuple[Plan, 
         raise Timeout
     left = c.solver.left()
     t1 = time.monotonic()
-    mac = find_plan(list(c.macro.files), [c.inst.path], max_horizon=bound, timeout=left)
+    mac = find_plan(
+        list(c.macro.files), [c.inst.path], max_horizon=bound, timeout=left, replay_macros=False
+    )
     c.stats["plan_macro_s"] = time.monotonic() - t1
     if mac.status == "timeout":
         info["macro"] = _plan_info("timeout", None, None)

@@ -9,7 +9,7 @@ import sys
 from macrogen.describe import domain_json, domain_text
 from macrogen.fileio import write_atomic
 from macrogen.graph import dependency_graph, to_dot
-from macrogen.parse import load_domain
+from macrogen.parse import dialect_names, load_domain
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -20,6 +20,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "add and delete effects, conditional effects, local constraints.",
     )
     p.add_argument("encoding", nargs="+", help="encoding file(s), read as one program")
+    p.add_argument(
+        "--dialect",
+        default="auto",
+        metavar="NAMES",
+        help="the conventions to read the encoding in: auto (found from the program), "
+        "internal (none), or a comma list of incmode, timearg, horizon, shift, samestep",
+    )
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
     p.add_argument(
         "--graph",
@@ -31,7 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
-    domain = load_domain(args.encoding)
+    domain = load_domain(args.encoding, dialect_names(args.dialect))
     graph = dependency_graph(domain) if (args.graph or args.dot) else None
     if args.dot and graph is not None:
         write_atomic(args.dot, to_dot(graph))

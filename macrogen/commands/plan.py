@@ -8,6 +8,7 @@ import sys
 
 from macrogen.domains import DomainPlugin, find_plugin, lower_bound
 from macrogen.errors import InputError
+from macrogen.parse import dialect_names
 from macrogen.plan import MODES, Plan, plan
 
 
@@ -54,6 +55,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=[],
         metavar="NAME=VALUE",
         help="set a #const of the program, like clingo's -c (repeatable)",
+    )
+    p.add_argument(
+        "--dialect",
+        default="auto",
+        metavar="NAMES",
+        help="the conventions to read the encoding in: auto (found from the program), "
+        "internal (none), or a comma list of incmode, timearg, horizon, shift, samestep",
     )
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
     p.add_argument(
@@ -116,6 +124,7 @@ def run(args: argparse.Namespace) -> int:
         threads=args.threads,
         configuration=args.config,
         constants=_constants(args.const),
+        dialects=dialect_names(args.dialect),
         lower_bound=lower_bound if known else None,
     )
     if args.show and result.solved:

@@ -46,14 +46,34 @@ from macrogen.parse.unfold import unfold_effects
 from macrogen.timing import ACTION, Key, TimeModel, analyse
 from macrogen.walk import atoms_of
 
-__all__ = ["load_domain", "read_domain", "read_domain_text"]
+__all__ = ["dialect_names", "load_domain", "read_domain", "read_domain_text"]
 
 
-def load_domain(paths: str | Sequence[str]) -> Domain:
-    """Read encoding files into a :class:`Domain`."""
+def dialect_names(text: str) -> list[str] | None:
+    """``--dialect``'s value: ``auto`` (every dialect), ``internal`` (none), or names."""
+    from macrogen.errors import InputError
+    from macrogen.parse.dialects import DIALECTS
+
+    if text == "auto":
+        return None
+    if text == "internal":
+        return []
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    for n in names:
+        if n not in DIALECTS:
+            raise InputError(
+                f"unknown dialect {n!r} (--dialect takes auto, internal, or some of "
+                f"{', '.join(DIALECTS)})"
+            )
+    return names
+
+
+def load_domain(paths: str | Sequence[str], dialects: Collection[str] | None = None) -> Domain:
+    """Read encoding files into a :class:`Domain`; ``dialects`` restricts the conventions
+    tried (:mod:`macrogen.parse.dialects`; all by default, none for ``[]``)."""
     files = [paths] if isinstance(paths, str) else list(paths)
     parsed = parse_program(files)
-    domain = read_domain(parsed, files)
+    domain = read_domain(parsed, files, dialects)
     check_safety(parsed)  # after the reader, whose messages say more about what it cannot read
     return domain
 

@@ -12,7 +12,7 @@ from macrogen.model import POS, ActionSchema, Atom, BodyLit, Choice, Cmp, CondLi
 from macrogen.parse.reading import Reading, Rul
 from macrogen.parse.rules import head_text
 from macrogen.timing import Key, key
-from macrogen.walk import dedup, fresh_name, rule_vars
+from macrogen.walk import cmp_free, dedup, fresh_name, rule_vars
 
 
 def choice_rules(rd: Reading, k: Key) -> list[tuple[Rul, CondLit]]:
@@ -80,11 +80,7 @@ def action_schema(rd: Reading, k: Key) -> ActionSchema:
         elif kind in ("state", "mixed"):
             other.append(b)
         else:
-            raise ClassificationError(
-                f"the choice rule of {head.pred} reads {b}, which depends on actions of "
-                "the same step: write it as a constraint",
-                r.location,
-            )
+            raise _reads_the_step(rd, head, b, r)
     return ActionSchema(
         name=k[0],
         params=params,
@@ -113,3 +109,27 @@ def _params(rd: Reading, head: Atom, r: Rul) -> tuple[tuple[str, ...], list[Cmp]
             if not (isinstance(a, Var) and a.is_wild):
                 eqs.append(Cmp("=", Var(fresh), a))
     return tuple(names), eqs
+
+
+def _reads_the_step(rd: Reading, head: Atom, b: BodyLit, r: Rul) -> ClassificationError:
+    """The refusal of a choice rule that reads what an action of its step derives: named at
+    the rule that derives it when that is an effect written at its action's own step."""
+    for a, _ in cmp_free(b):
+        for other in rd.rules:
+            oh = other.rule.head
+            if isinstance(oh, Atom) and key(oh) == key(a) and rd.action_lits(other.rule):
+                act = rd.action_lits(other.rule)[0].atom
+                if rd.offset(oh) == rd.offset(act):
+                    return ClassificationError(
+                        f"this rule makes {oh.pred}/{len(oh.args)} true at the step of "
+                        f"{act.pred} itself, and the choice rule of {head.pred} at "
+                        f"{r.location} reads it at that step: an effect holds at the next "
+                        "step (the samestep dialect reads such effects under one action per "
+                        "step)",
+                        other.location,
+                    )
+    return ClassificationError(
+        f"the choice rule of {head.pred} reads {b}, which depends on actions of "
+        "the same step: write it as a constraint",
+        r.location,
+    )

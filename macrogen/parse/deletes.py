@@ -173,13 +173,17 @@ def _aux_deletes(
 
 
 def _unify_into(pattern: Atom, head: Atom, inner: Atom) -> Atom | None:
-    """``inner`` with the head's variables replaced by the pattern's terms."""
+    """``inner`` with the head's variables replaced by the pattern's terms, and its own
+    variables (the rule's, not the head's) wildcards: ``modified(V) :- caused(V,X)`` says
+    nothing of the ``X`` of the frame's ``holds(V,X)``."""
     sub: dict[str, Term] = {}
     for pa, ha in zip(pattern.args, head.args, strict=True):
         if isinstance(ha, Var) and not ha.is_wild:
             sub[ha.name] = pa
         elif ha != pa and not isinstance(pa, Var):
             return None
+    own = {v for a in inner.args for v in term_vars(a)} - set(sub)
+    sub.update({v: WILD for v in own})
     return Atom(inner.pred, tuple(subst_term(a, sub) for a in inner.args), inner.neg)
 
 

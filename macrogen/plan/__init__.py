@@ -73,11 +73,13 @@ def plan(
     program: Program | None = None,
     dialects: Sequence[str] | None = None,
     lower_bound: LowerBound | None = None,
+    replay_macros: bool = True,
 ) -> Plan:
     """Plan with ``encoding`` (one file or several) on ``instance`` (one or several files).
 
     ``lower_bound`` gives the bound that ``start_horizon="auto"`` starts from (and that the
-    plan reports); without it there is none and "auto" starts at 0."""
+    plan reports); without it there is none and "auto" starts at 0. ``replay_macros``: also
+    replay a macro plan's expansion (the checker compares expansions itself)."""
     if mode not in MODES:
         raise InputError(f"unknown mode '{mode}' (expected one of {', '.join(MODES)})")
     if threads < 1:
@@ -113,7 +115,9 @@ def plan(
     constants = [o for i, o in enumerate(options) if i and options[i - 1] == "-c"]
     constants = [x for c in constants for x in ("-c", c)]
     replay(prog, _atoms_of(prog, found, h), h, constants)
-    stats["expansion_replayed"] = bool(prog.macros) and replay_expansion(prog, steps, constants)
+    stats["expansion_replayed"] = (
+        replay_macros and bool(prog.macros) and replay_expansion(prog, steps, constants)
+    )
     if satisficing:
         steps = compress(steps)
     length = len({s.step for s in steps})

@@ -1,0 +1,360 @@
+"""The conventions people write encodings in (macrogen.parse.dialects): each read unchanged,
+composed, written back in its own convention, planned and checked.
+
+Every style has an encoding of the tests' own in tests/data/dialects/ (none is a published
+file): clingo's incremental mode (Towers of Hanoi), the published study's conventions (a
+gripper), and the study's own files read from ../shared/study/ when they are there. The
+oracles are clingo on the encoding as written (every plan is replayed there by the planner
+itself) and the known optima of the puzzles."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import clingo
+import pytest
+
+from macrogen.asp import parse_program
+from macrogen.check import check
+from macrogen.cli import main
+from macrogen.errors import ClassificationError, InputError
+from macrogen.model import Role
+from macrogen.parse import load_domain, read_domain_text
+from macrogen.pipeline import compile_macros
+from macrogen.plan import load_program, plan
+from macrogen.plan.program import internal_text
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "tests" / "data" / "dialects"
+HANOI = str(DATA / "incmode" / "hanoi.lp")
+HANOI3 = str(DATA / "incmode" / "hanoi3.lp")
+GRIPPER = str(DATA / "study_style" / "gripper.lp")
+BALLS = str(DATA / "study_style" / "two_balls.lp")
+STUDY = ROOT.parent / "shared" / "study"
+needs_study = pytest.mark.skipif(not STUDY.is_dir(), reason="../shared/study is not there")
+
+
+def _schemas(path: str) -> dict[str, tuple[list[str], list[str], list[str], list[str]]]:
+    d = load_domain(path)
+    return {
+        a.name: (
+            sorted(map(str, a.pre)),
+            sorted(map(str, a.pre_neg)),
+            sorted(str(e.atom) for e in (*a.add, *a.conditional)),
+            sorted(str(e.atom) for e in a.delete),
+        )
+        for a in d.actions
+    }
+
+
+# ---------------------------------------------------------------------------------------------
+# clingo's incremental mode: #include <incmode>, base/step(t)/check(t), query(t) undeclared,
+# the move at t reading t-1, preconditions as constraints, a bound on the moves of a step
+
+
+def test_incmode_hanoi_reads_into_one_action() -> None:
+    domain = load_domain(HANOI)
+    assert str(domain.convention) == "incmode, shift"
+    (move,) = domain.actions
+    assert _schemas(HANOI)["move"] == ([], ["on(D,P)"], ["on(D,P)"], ["on(D,_)"])
+    # the constraints that are not one literal stay the action's local constraints
+    assert len(move.constraints) == 2
+
+
+@pytest.mark.parametrize("mode", ["incremental", "restart"])
+def test_incmode_hanoi_plans_its_optimum(mode: str) -> None:
+    """The planner declares query(t) as incmode does: the optimum 2^3 - 1, never 0 steps."""
+    result = plan(HANOI, HANOI3, mode=mode, timeout=120)
+    assert result.solved and result.optimal and result.length == 7
+
+
+def test_incmode_macro_encoding_comes_back_in_parts_and_plans(tmp_path: Path) -> None:
+    spec = tmp_path / "two.macros"
+    spec.write_text("macro two(D1,P1,D2,P2) = move(D1,P1) ; move(D2,P2).\n")
+    text = compile_macros(HANOI, str(spec)).text()
+    assert "#include <incmode>." in text and "#program step(t).\n{ two(D1,P1,D2,P2,t) }" in text
+    out = tmp_path / "hanoi_two.lp"
+    out.write_text(text)
+    result = plan(str(out), HANOI3, timeout=120)
+    # four macro steps, seven moves: the planner replayed both on the encoding as written
+    assert result.solved and result.length == 4 and len(result.expanded) == 7
+    assert result.stats["expansion_replayed"] is True
+    report = check(HANOI, str(out), [HANOI3], depth=2)
+    assert report.exit_status in (0, 4), report.status
+
+
+def test_incmode_wrong_macro_is_a_counterexample(tmp_path: Path) -> None:
+    spec = tmp_path / "two.macros"
+    spec.write_text("macro two(D1,P1,D2,P2) = move(D1,P1) ; move(D2,P2).\n")
+    text = compile_macros(HANOI, str(spec)).text()
+    # drop the macro's own precondition: it may now put a disk where it already lies
+    wrong = text.replace(", not on(D1,P1,t-1).", ".", 1)
+    assert wrong != text
+    out = tmp_path / "wrong.lp"
+    out.write_text(wrong)
+    report = check(HANOI, str(out), [HANOI3], depth=2)
+    assert report.exit_status == 1
+
+
+def test_incmode_internal_form_has_the_same_plans() -> None:
+    """Round trip: the internal one-shot form and clingo's incmode agree plan for plan."""
+    program = load_program(HANOI, [HANOI3])
+    internal, _ = internal_text(program.parsed)
+    for h in (3, 7):
+        ctl = clingo.Control(["0", "--warn=none", "-c", f"horizon={h}"])
+        ctl.add("base", [], internal + "#show move/3.")
+        ctl.ground([("base", [])])
+        mine = set()
+        with ctl.solve(yield_=True) as handle:
+            for m in handle:
+                # internal step T is the user's step T+1
+                mine.add(
+                    frozenset(
+                        (str(s.arguments[0]), str(s.arguments[1]), s.arguments[2].number + 1)
+                        for s in m.symbols(shown=True)
+                    )
+                )
+        theirs = set()
+        ctl = clingo.Control(["0", "--warn=none"])
+        ctl.load(HANOI)
+        ctl.load(HANOI3)
+        ctl.add("check", ["t"], "#external query(t).")
+        parts = [("base", []), *[("step", [clingo.Number(k)]) for k in range(1, h + 1)]]
+        parts += [("check", [clingo.Number(k)]) for k in range(h + 1)]
+        ctl.ground(parts)
+        ctl.assign_external(clingo.Function("query", [clingo.Number(h)]), True)
+        with ctl.solve(yield_=True) as handle:
+            for m in handle:
+                theirs.add(
+                    frozenset(
+                        (str(s.arguments[0]), str(s.arguments[1]), s.arguments[2].number)
+                        for s in m.symbols(shown=True)
+                        if s.name == "move"
+                    )
+                )
+        assert mine == theirs, h
+        assert (h == 7) == bool(mine)
+
+
+# ---------------------------------------------------------------------------------------------
+# the published study's conventions: an effect at the action's own step, the goal at
+# timemax+1, registries with the step inside the term, exactly one action per step
+
+
+def test_study_style_reads_the_same_step_effect_as_the_next_steps() -> None:
+    domain = load_domain(GRIPPER)
+    assert set(domain.convention.names) == {"timearg", "horizon", "samestep"}
+    drop = domain.action("drop")
+    assert drop is not None and "free(G)" in [str(e.atom) for e in drop.add]
+
+
+def test_study_style_plans_and_its_macros_count_once(tmp_path: Path) -> None:
+    result = plan(GRIPPER, BALLS, timeout=60)
+    assert result.solved and result.optimal and result.length == 5
+    spec = tmp_path / "pp.macros"
+    spec.write_text("macro pick_move(B,R,G,R2) = pick(B,R,G) ; move(R,R2).\n")
+    text = compile_macros(GRIPPER, str(spec)).text()
+    # one registry atom per macro step, in the study's own spelling
+    assert "action(T,pick_move(B,R,G,R2,T)) :- pick_move(B,R,G,R2,T)." in text
+    out = tmp_path / "gripper_pm.lp"
+    out.write_text(text)
+    macro = plan(str(out), BALLS, timeout=60)
+    assert macro.solved and macro.length == 4 and len(macro.expanded) == 5
+    assert check(GRIPPER, str(out), [BALLS], depth=2).exit_status in (0, 4)
+
+
+def test_a_same_step_effect_that_a_state_constraint_sees_is_refused() -> None:
+    text = (
+        "{ a(X,T) } :- p(X), f(X,T), time(T), T < timemax+1.\n"
+        "g(X,T) :- a(X,T), T < timemax+1.\n"
+        "g(X,T+1) :- g(X,T), T < timemax+1.\n"
+        "f(X,T+1) :- f(X,T), not a(X,T), T < timemax+1.\n"
+        ":- g(X,T), f(X,T).\n"
+        ":- time(T), #count{ X : a(X,T) } > 1.\n"
+        ":- goal(X), not g(X,timemax+1).\n"
+    )
+    with pytest.raises(ClassificationError, match="at the step of a instead of the next one"):
+        read_domain_text(text, "same.lp")
+
+
+def test_include_is_read_relative_to_the_including_file(tmp_path: Path) -> None:
+    sub = tmp_path / "parts"
+    sub.mkdir()
+    (sub / "frame.lp").write_text("f(X,T+1) :- f(X,T), time(T), T < timemax, not a(X,T).\n")
+    (tmp_path / "enc.lp").write_text(
+        '{ a(X,T) } :- p(X), f(X,T), time(T), T < timemax.\n#include "parts/frame.lp".\n'
+    )
+    domain = load_domain(str(tmp_path / "enc.lp"))
+    assert [str(e.atom) for e in domain.actions[0].delete] == ["f(X)"]
+    parsed = parse_program([str(tmp_path / "enc.lp")])
+    assert parsed.files[-1].endswith("frame.lp")
+
+
+def test_a_missing_include_is_one_located_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (tmp_path / "enc.lp").write_text('p(1).\n#include "nowhere.lp".\n')
+    assert main(["parse", str(tmp_path / "enc.lp")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{tmp_path / 'enc.lp'}:2:1: cannot read the included" in err
+
+
+def test_minimize_and_heuristic_pass_through(tmp_path: Path) -> None:
+    enc = tmp_path / "opt.lp"
+    enc.write_text(
+        Path(GRIPPER).read_text()
+        + "#minimize{ 1,T : move(R1,R2,T) }.\n#heuristic pick(B,R,G,T). [1,sign]\n"
+    )
+    spec = tmp_path / "pp.macros"
+    spec.write_text("macro pick_move(B,R,G,R2) = pick(B,R,G) ; move(R,R2).\n")
+    text = compile_macros(str(enc), str(spec)).text()
+    assert "#minimize{ 1,T : move(R1,R2,T) }." in text
+    out = tmp_path / "m.lp"
+    out.write_text(text)
+    assert check(str(enc), str(out), [BALLS], depth=1).exit_status in (0, 4)
+    roles = {s.role for s in load_domain(str(enc)).statements}
+    assert Role.OTHER in roles
+
+
+def test_an_unknown_dialect_is_refused() -> None:
+    with pytest.raises(InputError, match="unknown dialect 'plasp'"):
+        load_program(GRIPPER, [BALLS], dialects=["plasp"])
+
+
+# ---------------------------------------------------------------------------------------------
+# the study's own files, read unchanged from ../shared/study/
+
+
+@needs_study
+def test_the_studys_four_encodings_parse_unchanged() -> None:
+    enc = STUDY / "encodings"
+    saes = _schemas(str(enc / "saes_encoding_only_single.asp"))
+    assert sorted(saes) == [
+        "changeAngle",
+        "move_link_to_central",
+        "release_links",
+        "take_links_to_move",
+    ]
+    assert saes["release_links"][2] == [
+        "free(G1)",
+        "free(G2)",
+    ] or sorted(saes["release_links"][2]) == ["free(G1)", "free(G2)"]
+    assert saes["take_links_to_move"][3] == ["free(G1)", "free(G2)"]
+    assert saes["move_link_to_central"] == (
+        ["free(G2)"],
+        ["in_centre(J1)", "in_hand(L1)"],
+        ["in_centre(J1)"],
+        ["in_centre(_)"],
+    )
+    maes = _schemas(str(enc / "maes_encoding_only_macros.asp"))
+    assert sorted(maes) == [
+        "changeAngle_release",
+        "grasp_changeAngle_release",
+        "linkToCentral_Grasp",
+    ]
+    # the hand-written macro tests one joint and centres another
+    assert maes["linkToCentral_Grasp"][1] == ["in_centre(J1)"]
+    assert "in_centre(J2)" in maes["linkToCentral_Grasp"][2]
+    for name in ("standard_encoding_clingo.asp", "standard_encoding_bckwrd_frwrd.asp"):
+        standard = load_domain(str(enc / name))
+        assert {a.name for a in standard.actions} <= {"changeAngleF", "changeAngleD"}
+        assert all("T > 0" in map(str, a.time_guard) for a in standard.actions)
+
+
+@needs_study
+def test_the_studys_saes_plans_its_instances_at_the_optimum(tmp_path: Path) -> None:
+    from macrogen.domains.articulated import extended_optimum, read_instance
+
+    enc = str(STUDY / "encodings" / "saes_encoding_only_single.asp")
+    inst = str(STUDY / "instances" / "extended" / "4_4" / "p_4_4-n1.asp")
+    result = plan(enc, inst, mode="restart", timeout=240)
+    # the study's rotation check forbids 360-g -> 0, so its optimum may exceed the model's
+    assert result.solved and result.optimal
+    assert result.length >= extended_optimum(read_instance(inst))
+
+
+@needs_study
+def test_the_published_macros_compose_over_the_studys_saes_and_plan(tmp_path: Path) -> None:
+    enc = str(STUDY / "encodings" / "saes_encoding_only_single.asp")
+    inst = str(STUDY / "instances" / "extended" / "4_4" / "p_4_4-n1.asp")
+    text = compile_macros(enc, str(ROOT / "encodings" / "macros" / "paper.macros")).text()
+    out = tmp_path / "maes.lp"
+    out.write_text(text)
+    result = plan(str(out), inst, timeout=240)
+    assert result.solved and any(s.expands_to for s in result.steps)
+    assert result.stats["expansion_replayed"] is True
+    report = check(enc, str(out), [inst], depth=1, plan_level=False)
+    assert report.exit_status in (0, 4)
+
+
+@needs_study
+def test_the_studys_hand_written_maes_is_not_its_sequences(tmp_path: Path) -> None:
+    enc = STUDY / "encodings"
+    spec = tmp_path / "study.macros"
+    spec.write_text(
+        "macro linkToCentral_Grasp(L1,L2,J1,J2,G1,G2) =\n"
+        "    move_link_to_central(L1,J2,G1) ; take_links_to_move(L1,L2,J2,G1,G2).\n"
+        "macro changeAngle_release(L1,L2,J,G1,G2,A1,A2) =\n"
+        "    changeAngle(L1,L2,J,A1,A2,G1,G2) ; release_links(L1,L2,J,G1,G2).\n"
+        "macro grasp_changeAngle_release(L1,L2,J,A1,A2,G1,G2) =\n"
+        "    take_links_to_move(L1,L2,J,G1,G2) ; changeAngle(L1,L2,J,A1,A2,G1,G2) ;\n"
+        "    release_links(L1,L2,J,G1,G2).\n"
+    )
+    report = check(
+        str(enc / "saes_encoding_only_single.asp"),
+        str(enc / "maes_encoding_only_macros.asp"),
+        [str(STUDY / "instances" / "extended" / "4_4")],
+        spec=str(spec),
+        depth=1,
+        plan_level=False,
+    )
+    assert report.exit_status == 1
+    grasp = [c for c in report.counterexamples if c.macro == "linkToCentral_Grasp"]
+    assert grasp and any("in_centre(3) holds" in (c.parted or "") for c in grasp)
+
+
+# ---------------------------------------------------------------------------------------------
+# reified fluents and actions (holds(on(X,Y),T), occurs(move(X,Y),T)), the action at t
+# reading t-1, one generic choice over action/1, deletes through del/2
+
+
+REIFIED = str(DATA / "reified" / "blocks.lp")
+THREE = str(DATA / "reified" / "three.lp")
+
+
+def test_reified_actions_read_as_one_action_whose_cases_are_its_terms() -> None:
+    domain = load_domain(REIFIED)
+    (occurs,) = domain.actions
+    assert str(domain.convention) == "shift"
+    # the fluent is the inner term: the delete is of holds(on(X,Z)), never of every holds(_)
+    assert [str(e.atom) for e in occurs.delete] == ["holds(on(X,Z))"]
+    assert [str(e.atom) for e in occurs.add] == ["holds(on(X,Y))"]
+    assert "A = move(X,Y)" in map(str, occurs.add[0].condition)
+
+
+def test_reified_plans_and_a_macro_of_two_moves_checks(tmp_path: Path) -> None:
+    result = plan(REIFIED, THREE, timeout=60)
+    assert result.solved and result.optimal and result.length == 2
+    spec = tmp_path / "two.macros"
+    spec.write_text("macro two(A1,A2) = occurs(A1) ; occurs(A2).\n")
+    out = tmp_path / "two.lp"
+    out.write_text(compile_macros(REIFIED, str(spec)).text())
+    macro = plan(str(out), THREE, timeout=60)
+    assert macro.solved and macro.length == 1 and len(macro.expanded) == 2
+    assert check(REIFIED, str(out), [THREE], depth=2).exit_status in (0, 4)
+
+
+def test_a_meta_encoding_deletes_every_value_of_a_modified_variable() -> None:
+    """plasp's meta-encoding style: `modified(V,T) :- caused(V,X,T)` stops holds(V,_) for
+    every value, not only the caused one (the variable X of caused/3 is its own)."""
+    text = (
+        "#const horizon=3.\ntime(0..horizon).\n"
+        "1 { occurs(A,T) : action(A) } 1 :- time(T), T > 0.\n"
+        ":- occurs(A,T), precondition(A,V,X), not holds(V,X,T-1).\n"
+        "caused(V,X,T) :- occurs(A,T), postcondition(A,V,X).\n"
+        "modified(V,T) :- caused(V,X,T).\n"
+        "holds(V,X,T) :- caused(V,X,T).\n"
+        "holds(V,X,T) :- holds(V,X,T-1), not modified(V,T), time(T).\n"
+    )
+    (occurs,) = read_domain_text(text, "meta.lp").actions
+    assert [str(e.atom) for e in occurs.delete] == ["holds(V,_)"]
