@@ -2,19 +2,25 @@
 
 Each command module offers ``register(subparsers)``, which adds its parser and sets
 ``run(args) -> int`` as the handler. Errors of macrogen's own kind are printed as one line on
-stderr with exit status 2; nothing else is caught, so that a bug still shows its traceback.
+stderr with exit status 2 (and, for a command given ``--json``, as a JSON object
+``{"status": "error", "message", "location"}`` on stdout too); nothing else is caught, so
+that a bug still shows its traceback. Ctrl-C exits with 130 and SIGTERM with 143, after the
+command's clean-up has run (SIGTERM raises :class:`macrogen.processes.Terminated`, a
+KeyboardInterrupt).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import json
 import pkgutil
 import sys
 from collections.abc import Sequence
 
 from macrogen import commands
 from macrogen.errors import MacrogenError
+from macrogen.processes import exit_status, signals_interrupt
 
 __all__ = ["main"]
 
@@ -39,10 +45,24 @@ def _command_modules() -> list[str]:
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line (argparse prints the usage first)."""
+    """argparse, but a usage error is one line (argparse prints the usage first), and also a
+    JSON object on stdout when ``--json`` was given."""
+
+    json_errors = False  # set by main() for the command line it parses
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        line = f"{message} (see {self.prog} --help)"
+        if _Parser.json_errors:
+            _print_json(MacrogenError(f"{self.prog}: error: {line}").to_json())
+        self.exit(2, f"{self.prog}: error: {line}\n")
+
+
+def _print_json(data: dict[str, object]) -> None:
+    try:
+        sys.stdout.write(json.dumps(data) + "\n")
+        sys.stdout.flush()
+    except BrokenPipeError:
+        pass
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -63,23 +83,34 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    words = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
-    args, extra = parser.parse_known_args(argv)
-    if extra:
-        # argparse would blame the top-level command; name the one that was given
-        args.command_parser.error(f"unrecognized arguments: {' '.join(extra)}")
+    _Parser.json_errors = (
+        "--json" in words[: words.index("--")] if "--" in words else "--json" in words
+    )
     try:
-        return int(args.run(args))
-    except MacrogenError as err:
-        # An error with a location prints as `file:line:col: message`, as compilers do.
-        prefix = "" if err.location is not None else f"macrogen {args.command}: "
-        print(f"{prefix}{err}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print(f"macrogen {args.command}: interrupted", file=sys.stderr)
-        return 130
-    except BrokenPipeError:
-        return 0
+        args, extra = parser.parse_known_args(words)
+        if extra:
+            # argparse would blame the top-level command; name the one that was given
+            args.command_parser.error(f"unrecognized arguments: {' '.join(extra)}")
+    finally:
+        _Parser.json_errors = False
+    with signals_interrupt():
+        try:
+            return int(args.run(args))
+        except MacrogenError as err:
+            # An error with a location prints as `file:line:col: message`, as compilers do.
+            prefix = "" if err.location is not None else f"macrogen {args.command}: "
+            if getattr(args, "json", False):
+                _print_json(err.to_json())
+            print(f"{prefix}{err}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt as stop:
+            what = "terminated" if exit_status(stop) == 143 else "interrupted"
+            print(f"macrogen {args.command}: {what}", file=sys.stderr)
+            return exit_status(stop)
+        except BrokenPipeError:
+            return 0
 
 
 if __name__ == "__main__":

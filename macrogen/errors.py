@@ -46,6 +46,19 @@ class MacrogenError(Exception):
             return self.message
         return f"{self.location}: {self.message}"
 
+    def __reduce__(self) -> tuple[type[MacrogenError], tuple[str, SourceLocation | None]]:
+        # so that an error raised in a child process (see macrogen.processes) keeps its place
+        return (type(self), (self.message, self.location))
+
+    def to_json(self) -> dict[str, object]:
+        """``{"status": "error", "message", "location"}``: what ``--json`` prints on stdout."""
+        where = self.location
+        location = None
+        if where is not None:
+            location = {"file": where.file, "line": where.line or None}
+            location["column"] = where.column or None
+        return {"status": "error", "message": self.message, "location": location}
+
 
 class InputError(MacrogenError):
     """A file that is missing, unreadable or not of the expected format."""

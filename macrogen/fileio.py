@@ -1,17 +1,128 @@
-"""Reading inputs with clear errors, and writing outputs atomically."""
+"""Reading inputs with clear errors, writing outputs atomically, and never writing an output
+over an input.
+
+:func:`refuse_overwriting` is what every command calls before it does any work: an output
+path that is one of the command's inputs (the same path once resolved, or the same file by
+device and inode: a symbolic or hard link to it), or that two outputs share, is refused with
+one line at the output's place.
+"""
 
 from __future__ import annotations
 
 import contextlib
 import os
+import signal
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
 from macrogen.errors import InputError, SourceLocation
 
-__all__ = ["atomic_output", "read_text", "write_atomic"]
+__all__ = [
+    "Named",
+    "atomic_output",
+    "files_under",
+    "read_text",
+    "refuse_duplicates",
+    "refuse_overwriting",
+    "store_files",
+    "write_atomic",
+]
+
+
+@dataclass(frozen=True)
+class Named:
+    """A path and what it is to the command (``--out``, ``the macro spec``), for messages."""
+
+    role: str
+    path: Path
+
+    @classmethod
+    def of(cls, role: str, path: str | os.PathLike[str]) -> Named:
+        return cls(role, Path(path))
+
+
+def _identity(p: Path) -> tuple[int, int] | None:
+    try:
+        st = p.stat()
+    except (OSError, ValueError):
+        return None
+    return (st.st_dev, st.st_ino)
+
+
+def _resolved(p: Path) -> Path:
+    try:
+        return p.resolve()
+    except (OSError, RuntimeError, ValueError):
+        return p.absolute()
+
+
+def refuse_overwriting(outputs: Iterable[Named], inputs: Iterable[Named]) -> None:
+    """Raise :class:`InputError` (at the output) when an output would replace an input.
+
+    An output is refused when its resolved path or its (device, inode) is an input's, and
+    when two outputs are one file. Inputs are the files the command reads (a directory of
+    inputs is given as the files in it that the command reads, see :func:`files_under`);
+    inputs that do not exist are compared by path only (the command refuses them itself).
+    """
+    ins = [(n, _resolved(n.path), _identity(n.path)) for n in inputs]
+    seen: list[tuple[Named, Path, tuple[int, int] | None]] = []
+    for out in outputs:
+        where = SourceLocation(str(out.path))
+        resolved, identity = _resolved(out.path), _identity(out.path)
+        for n, path, ident in ins:
+            if path == resolved or (identity is not None and identity == ident):
+                raise InputError(
+                    f"the output ({out.role}) is the input {n.path} ({n.role}): refusing to "
+                    "overwrite an input; give another path",
+                    where,
+                )
+        for other, path, ident in seen:
+            if path == resolved or (identity is not None and identity == ident):
+                raise InputError(
+                    f"two outputs are one file: {out.role} and {other.role} ({other.path})", where
+                )
+        seen.append((out, resolved, identity))
+
+
+def files_under(
+    role: str, paths: Iterable[str | os.PathLike[str]], suffixes: tuple[str, ...]
+) -> list[Named]:
+    """The inputs named by ``paths``: each file as given, each directory as the files under it
+    (recursively) whose suffix is one of ``suffixes``."""
+    out: list[Named] = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            with contextlib.suppress(OSError):
+                out += [Named(role, f) for f in p.rglob("*") if f.suffix in suffixes]
+        else:
+            out.append(Named(role, p))
+    return out
+
+
+def store_files(role: str, path: str | os.PathLike[str]) -> list[Named]:
+    """A SQLite file and the journal files beside it, which are part of it."""
+    p = Path(path)
+    return [Named(role, p)] + [
+        Named(role, p.with_name(p.name + suffix)) for suffix in ("-wal", "-shm", "-journal")
+    ]
+
+
+def refuse_duplicates(files: Sequence[Named]) -> None:
+    """Raise :class:`InputError` (at the second) when one file is given twice: clingo would
+    read it twice (and refuse its constants as redefined)."""
+    seen: list[tuple[Named, Path, tuple[int, int] | None]] = []
+    for n in files:
+        resolved, identity = _resolved(n.path), _identity(n.path)
+        for other, path, ident in seen:
+            if path == resolved or (identity is not None and identity == ident):
+                raise InputError(
+                    f"this file is given twice ({other.role} and {n.role}): give each file once",
+                    SourceLocation(str(n.path)),
+                )
+        seen.append((n, resolved, identity))
 
 
 def read_text(path: str | os.PathLike[str], what: str = "file") -> str:
@@ -24,7 +135,7 @@ def read_text(path: str | os.PathLike[str], what: str = "file") -> str:
     except IsADirectoryError:
         raise InputError(f"expected a file ({what}), found a directory", _loc(p)) from None
     except UnicodeDecodeError as exc:
-        raise InputError(f"not a text file ({exc.reason})", _loc(p)) from None
+        raise InputError(f"not a text file ({exc.reason} at byte {exc.start})", _loc(p)) from None
     except OSError as exc:
         raise InputError(f"cannot read {what}: {exc.strerror}", _loc(p)) from None
 
@@ -43,11 +154,15 @@ def atomic_output(path: str | os.PathLike[str], binary: bool = False) -> Iterato
         raise InputError("is a directory: give a file to write", _loc(p))
     if not directory.is_dir():
         raise InputError("the output directory does not exist", _loc(directory))
+    # Ctrl-C and SIGTERM raise exceptions (see macrogen.processes): held back while the
+    # temporary file is made, so that the clean-up below always knows it.
+    tmp: str | None = None
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=directory)
-    except OSError as exc:
-        raise InputError(f"cannot write here: {exc.strerror}", _loc(p)) from None
-    try:
+        with _signals_held():
+            try:
+                fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=directory)
+            except OSError as exc:
+                raise InputError(f"cannot write here: {exc.strerror}", _loc(p)) from None
         with os.fdopen(fd, "wb" if binary else "w", encoding=None if binary else "utf-8") as h:
             yield h
         umask = os.umask(0)
@@ -55,8 +170,24 @@ def atomic_output(path: str | os.PathLike[str], binary: bool = False) -> Iterato
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes the file private
         os.replace(tmp, p)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        if tmp is not None:
+            Path(tmp).unlink(missing_ok=True)
         raise
+
+
+_HELD = (signal.SIGINT, signal.SIGTERM)
+
+
+@contextlib.contextmanager
+def _signals_held() -> Iterator[None]:
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def write_atomic(path: str | os.PathLike[str], text: str) -> None:

@@ -1,0 +1,301 @@
+"""Child processes that never outlive their parent, and signals that stop a command cleanly.
+
+- :class:`Terminated` is SIGTERM raised as an exception, like Ctrl-C's KeyboardInterrupt (it
+  is one), so that every clean-up written for an interrupt runs for ``kill`` and ``scancel``
+  too; :func:`exit_status` gives 130 for Ctrl-C and 143 for SIGTERM, as a shell would.
+- :func:`die_with_parent` asks Linux to kill a child when its parent dies, even by SIGKILL
+  (``prctl(PR_SET_PDEATHSIG)``); elsewhere it does nothing, and the parent's own clean-up is
+  what stops its children.
+- :func:`worker_pool` is a process pool whose workers die with their parent and are killed,
+  not waited for, when the parent stops on an interrupt or an error.
+- :func:`run_in_child` runs one function in a forked child under a deadline and an
+  address-space limit, and hands back what it returned or raised: the limits hold even while
+  the child is in a long C call (clingo grounding) that no Python-level timer can interrupt.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import ctypes.util
+import multiprocessing
+import os
+import pickle
+import resource
+import select
+import signal
+import sys
+import threading
+import time
+import traceback
+from collections.abc import Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from types import FrameType
+from typing import Any
+
+from macrogen.errors import MacrogenError
+from macrogen.memory import peak_rss_kib
+
+__all__ = [
+    "ChildOutcome",
+    "Terminated",
+    "die_with_parent",
+    "exit_status",
+    "run_in_child",
+    "signals_interrupt",
+    "worker_pool",
+]
+
+_PR_SET_PDEATHSIG = 1  # from <linux/prctl.h>
+_TICK = 0.05  # seconds between looks at a child while waiting for it
+_MEMORY_SIGNS = ("bad_alloc", "MemoryError", "std::bad_alloc")
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM arrived: stop, clean up, exit with 143."""
+
+
+def exit_status(interrupt: KeyboardInterrupt) -> int:
+    """The exit status of a command stopped by ``interrupt``: 143 for SIGTERM, 130 for SIGINT."""
+    return 128 + signal.SIGTERM if isinstance(interrupt, Terminated) else 128 + signal.SIGINT
+
+
+def _raise_terminated(signum: int, frame: FrameType | None) -> None:
+    raise Terminated
+
+
+@contextlib.contextmanager
+def signals_interrupt() -> Iterator[None]:
+    """Within the block, SIGTERM raises :class:`Terminated` (SIGINT raises KeyboardInterrupt,
+    as Python always does). Outside the main thread, where no handler can be set, it does
+    nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, _raise_terminated)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
+
+
+# ---------------------------------------------------------------------------------------------
+# children that die with their parent
+
+
+def _load_prctl() -> Callable[..., int] | None:
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+        prctl: Callable[..., int] = libc.prctl
+    except (OSError, AttributeError):
+        return None
+    return prctl
+
+
+_PRCTL = _load_prctl()  # loaded in the parent: a child after fork only calls it
+
+
+def die_with_parent(parent: int, sig: int = signal.SIGKILL) -> None:
+    """Call in a child: the kernel sends ``sig`` to it when its parent ends (Linux; elsewhere
+    nothing). ``parent`` is the parent's pid as the parent saw it before the fork: if the
+    parent has died already, the child kills itself at once.
+
+    Linux ties the signal to the parent *thread* that forked the child, so fork from a thread
+    that outlives the child (the main thread, or a pool thread that waits for the child).
+    """
+    if _PRCTL is not None:
+        _PRCTL(_PR_SET_PDEATHSIG, int(sig), 0, 0, 0)
+    if os.getppid() != parent:
+        os.kill(os.getpid(), sig)
+
+
+def _worker_start(parent: int) -> None:
+    die_with_parent(parent)
+    # The parent handles Ctrl-C and SIGTERM and kills its workers; a worker that caught the
+    # terminal's SIGINT itself would only print a traceback.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+@contextlib.contextmanager
+def worker_pool(max_workers: int) -> Iterator[ProcessPoolExecutor]:
+    """A :class:`ProcessPoolExecutor` whose workers die with this process; when the block
+    raises (an error, Ctrl-C, SIGTERM), the queued calls are cancelled and the workers killed
+    at once rather than waited for."""
+    before = set(multiprocessing.active_children())
+    pool = ProcessPoolExecutor(
+        max_workers=max_workers, initializer=_worker_start, initargs=(os.getpid(),)
+    )
+    try:
+        yield pool
+    except BaseException:
+        workers = set(multiprocessing.active_children()) - before
+        pool.shutdown(wait=False, cancel_futures=True)
+        for worker in workers:
+            with contextlib.suppress(OSError):
+                worker.kill()
+        for worker in workers:
+            worker.join(5.0)
+        raise
+    pool.shutdown(wait=True)
+
+
+# ---------------------------------------------------------------------------------------------
+# one call in a child, under limits
+
+
+@dataclass(frozen=True)
+class ChildOutcome:
+    """How a call in a child ended.
+
+    ``kind``: ``returned`` (``value`` is what the function returned), ``deadline`` (killed at
+    the deadline), ``memout`` (out of memory under the limit: ``detail`` says how), ``died``
+    (killed by a signal or exited without an answer: ``detail``). A :class:`MacrogenError`
+    raised in the child is raised again in the parent; any other exception too, as an error
+    that carries the child's traceback.
+    """
+
+    kind: str
+    value: Any
+    seconds: float
+    peak_rss_kib: int | None
+    detail: str = ""
+
+
+class ChildError(RuntimeError):
+    """An unexpected exception in a child (a bug): its traceback is the message."""
+
+
+def _child_main(
+    write_fd: int,
+    parent: int,
+    memory_mb: int | None,
+    fn: Callable[..., Any],
+    args: tuple[Any, ...],
+    kwargs: dict[str, Any],
+) -> None:
+    """What the forked child does; it never returns (os._exit)."""
+    code = 0
+    try:
+        die_with_parent(parent)
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent stops the child
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        if memory_mb is not None:
+            limit = memory_mb * 1024 * 1024
+            _soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+            if hard != resource.RLIM_INFINITY:
+                limit = min(limit, hard)
+            resource.setrlimit(resource.RLIMIT_AS, (limit, hard))
+        try:
+            answer: tuple[str, Any] = ("returned", fn(*args, **kwargs))
+        except MacrogenError as exc:
+            answer = ("raised", exc)
+        except MemoryError:
+            answer = ("memout", "MemoryError")
+        except RuntimeError as exc:
+            if any(sign in str(exc) for sign in _MEMORY_SIGNS):
+                answer = ("memout", str(exc))
+            else:
+                answer = ("crash", traceback.format_exc())
+        except BaseException:
+            answer = ("crash", traceback.format_exc())
+        try:
+            data = pickle.dumps(answer)
+        except MemoryError:
+            data = pickle.dumps(("memout", "MemoryError"))
+        view = memoryview(data)
+        while view:
+            written = os.write(write_fd, view)
+            view = view[written:]
+    except BaseException:
+        code = 70
+    finally:
+        os._exit(code)
+
+
+def run_in_child(
+    fn: Callable[..., Any],
+    *args: Any,
+    timeout: float | None,
+    memory_mb: int | None = None,
+    **kwargs: Any,
+) -> ChildOutcome:
+    """Call ``fn(*args, **kwargs)`` in a forked child with ``RLIMIT_AS`` of ``memory_mb`` and
+    kill it (SIGKILL) when ``timeout`` seconds have passed. The child is in this process's
+    group and dies with it. An interrupt of the parent (Ctrl-C, SIGTERM) kills the child and
+    is raised again.
+    """
+    read_fd, write_fd = os.pipe()
+    parent = os.getpid()
+    start = time.monotonic()
+    pid = os.fork()
+    if pid == 0:  # the child
+        os.close(read_fd)
+        _child_main(write_fd, parent, memory_mb, fn, args, kwargs)
+    os.close(write_fd)
+    chunks: list[bytes] = []
+    peak: int | None = None
+    deadline = None if timeout is None else start + timeout
+    ended = False
+    try:
+        while True:
+            sampled = peak_rss_kib(pid)
+            if sampled is not None and (peak is None or sampled > peak):
+                peak = sampled
+            wait = _TICK if deadline is None else max(0.0, min(_TICK, deadline - time.monotonic()))
+            ready, _, _ = select.select([read_fd], [], [], wait)
+            if ready:
+                chunk = os.read(read_fd, 1 << 16)
+                if not chunk:
+                    ended = True
+                    break
+                chunks.append(chunk)
+            elif deadline is not None and time.monotonic() >= deadline:
+                break
+    except BaseException:
+        _kill(pid)
+        raise
+    finally:
+        os.close(read_fd)
+    if not ended:
+        _kill(pid)
+        return ChildOutcome("deadline", None, time.monotonic() - start, peak)
+    _, status = os.waitpid(pid, 0)
+    seconds = time.monotonic() - start
+    code = os.waitstatus_to_exitcode(status)
+    if not chunks or code != 0:
+        return _death(code, memory_mb, seconds, peak)
+    kind, value = pickle.loads(b"".join(chunks))
+    if kind == "raised":
+        raise value
+    if kind == "crash":
+        raise ChildError(f"the child process failed:\n{value}")
+    if kind == "memout":
+        return ChildOutcome("memout", None, seconds, peak, str(value))
+    return ChildOutcome("returned", value, seconds, peak)
+
+
+def _death(code: int, memory_mb: int | None, seconds: float, peak: int | None) -> ChildOutcome:
+    if code < 0:
+        try:
+            name = signal.Signals(-code).name
+        except ValueError:
+            name = f"signal {-code}"
+        detail = f"killed by {name}"
+    else:
+        detail = f"exit status {code} without an answer"
+    if memory_mb is not None and code in (-signal.SIGKILL, -signal.SIGABRT, -signal.SIGSEGV):
+        # clingo aborts on std::bad_alloc in code that cannot throw; the kernel's OOM killer
+        # sends SIGKILL: under a memory limit, both are the limit's doing
+        return ChildOutcome("memout", None, seconds, peak, detail)
+    return ChildOutcome("died", None, seconds, peak, detail)
+
+
+def _kill(pid: int) -> None:
+    with contextlib.suppress(ProcessLookupError):
+        os.kill(pid, signal.SIGKILL)
+    with contextlib.suppress(ChildProcessError):
+        os.waitpid(pid, 0)
