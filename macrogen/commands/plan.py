@@ -1,13 +1,37 @@
-"""``macrogen plan``: the least-length plan of an instance with any time-indexed encoding."""
+"""``macrogen plan``: the least-length plan of an instance with any time-indexed encoding.
+
+The planning runs in a child process (:func:`macrogen.processes.run_in_child`) with the
+address-space limit of ``--memory-limit``, and is killed at ``--timeout`` plus
+:data:`KILL_GRACE_S`: clingo's grounding cannot be interrupted from Python, so a time limit
+that only the planner's own clock enforced would not hold while a huge instance grounds.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+from dataclasses import dataclass
+from typing import Any
 
+from macrogen.commands._limits import refuse_huge_horizon, refuse_wrapped_integers
+from macrogen.commands._options import (
+    CLINGO_MAX,
+    MAX_HORIZON,
+    clingo_int,
+    integer,
+    memory_mb,
+    seconds,
+)
 from macrogen.errors import InputError
-from macrogen.plan import MODES, Plan, plan
+from macrogen.fileio import Named, refuse_duplicates
+from macrogen.plan import MODES, Plan, load_program, plan
+from macrogen.processes import ChildError, run_in_child
+
+__all__ = ["EXIT_MEMOUT", "KILL_GRACE_S", "Memout", "plan_bounded", "register", "render", "run"]
+
+KILL_GRACE_S = 0.5  # past its --timeout, the planning child is killed after this long
+EXIT_MEMOUT = 4  # the exit status of a planner out of memory under --memory-limit
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -15,7 +39,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "plan",
         help="find a plan of least length (fewest steps)",
         description="Find a sequential plan of least length with clingo. Exit status: 0 solved, "
-        "1 no plan up to the bound, 2 bad input, 3 time out.",
+        "1 no plan up to the bound, 2 bad input, 3 time out, 4 out of memory "
+        "(--memory-limit).",
     )
     p.add_argument("encoding", help="the encoding (one-shot or multi-shot)")
     p.add_argument("instance", nargs="+", help="the instance file(s)")
@@ -27,8 +52,27 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="one more encoding file, loaded with the encoding (repeatable)",
     )
     p.add_argument("--mode", choices=MODES, default="incremental")
-    p.add_argument("--timeout", type=float, default=None, metavar="S", help="seconds in all")
-    p.add_argument("--max-horizon", type=int, default=None, metavar="H")
+    p.add_argument(
+        "--timeout",
+        type=seconds,
+        default=None,
+        metavar="S",
+        help="seconds in all; the planning is killed at S + 0.5 even while clingo grounds",
+    )
+    p.add_argument(
+        "--memory-limit",
+        type=memory_mb,
+        default=None,
+        metavar="MB",
+        help="address-space limit of the planning (e.g. 4096 or 4GB; default none): "
+        "past it the answer is memout, exit status 4",
+    )
+    p.add_argument(
+        "--max-horizon",
+        type=integer(0, MAX_HORIZON, "the longest horizon the planner tries"),
+        default=None,
+        metavar="H",
+    )
     p.add_argument(
         "--start-horizon",
         default="0",
@@ -40,7 +84,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         action="store_true",
         help="return the first plan of a growing horizon schedule, not the shortest",
     )
-    p.add_argument("--threads", type=int, default=1, metavar="K")
+    p.add_argument("--threads", type=integer(1, 1024), default=1, metavar="K")
     p.add_argument(
         "--config",
         default=None,
@@ -67,6 +111,8 @@ def _start(text: str) -> int | str:
         raise InputError(f"--start-horizon takes a number or 'auto', not '{text}'") from None
     if value < 0:
         raise InputError("--start-horizon must not be negative")
+    if value > MAX_HORIZON:
+        raise InputError(f"--start-horizon must be at most {MAX_HORIZON}, not {value}")
     return value
 
 
@@ -76,16 +122,96 @@ def _constants(items: list[str]) -> dict[str, str]:
         name, sep, value = item.partition("=")
         if not sep or not name or not value:
             raise InputError(f"--const takes NAME=VALUE, not '{item}'")
+        digits = value.strip().removeprefix("-")
+        if digits.isdigit() and int(digits) > CLINGO_MAX:
+            clingo_int(value.strip())  # raises: clingo would wrap it
         out[name] = value
     return out
 
 
+def _plan_checked(encoding_files: list[str], instances: list[str], options: dict[str, Any]) -> Plan:
+    """In the child: refuse what clingo would misread or ground without end, then plan."""
+    refuse_wrapped_integers([*encoding_files, *instances])
+    program = load_program(encoding_files, instances)
+    if program.tm.horizon is not None:
+        refuse_huge_horizon([*instances, *encoding_files], [program.tm.horizon])
+    return plan(encoding_files, instances, program=program, **options)
+
+
+@dataclass(frozen=True)
+class Memout:
+    """The planning ran out of memory: why, after how long, and its peak (KiB)."""
+
+    message: str
+    seconds: float
+    peak_rss_kib: int | None
+
+    def to_json(self) -> dict[str, Any]:
+        stats = {"peak_rss_kib": self.peak_rss_kib, "total_s": round(self.seconds, 4)}
+        return {
+            "status": "memout",
+            "optimal": False,
+            "length": None,
+            "plan": [],
+            "stats": stats,
+            "message": self.message,
+        }
+
+
+def plan_bounded(
+    encoding_files: list[str],
+    instances: list[str],
+    *,
+    timeout: float | None,
+    memory_limit: int | None = None,
+    **options: Any,
+) -> Plan | Memout:
+    """:func:`macrogen.plan.plan` in a child process killed at ``timeout`` + the grace, under
+    ``memory_limit`` MB: the plan (a ``timeout`` plan when killed), or why it ran out of
+    memory."""
+    deadline = None if timeout is None else timeout + KILL_GRACE_S
+    outcome = run_in_child(
+        _plan_checked,
+        encoding_files,
+        instances,
+        {**options, "timeout": timeout},
+        timeout=deadline,
+        memory_mb=memory_limit,
+    )
+    if outcome.kind == "returned":
+        result: Plan = outcome.value
+        return result
+    if outcome.kind == "deadline":
+        stats = {
+            "peak_rss_kib": outcome.peak_rss_kib,
+            "ground_s": None,
+            "solve_s": None,
+            "total_s": round(outcome.seconds, 4),
+            "horizons": None,
+            "trace": [],
+            "mode": options.get("mode", "incremental"),
+            "start_horizon": None,
+            "killed": True,
+        }
+        return Plan("timeout", False, None, (), stats)
+    if outcome.kind == "memout":
+        limit = f"{memory_limit} MB" if memory_limit is not None else "the memory available"
+        why = f"out of memory under {limit} ({outcome.detail})"
+        return Memout(why, outcome.seconds, outcome.peak_rss_kib)
+    raise ChildError(f"the planning process ended without an answer ({outcome.detail})")
+
+
 def run(args: argparse.Namespace) -> int:
-    result = plan(
+    files = [Named.of("the encoding", args.encoding)]
+    files += [Named.of("--add", f) for f in args.add]
+    files += [Named.of("an instance", f) for f in args.instance]
+    refuse_duplicates(files)
+    result = plan_bounded(
         [args.encoding, *args.add],
-        args.instance,
-        mode=args.mode,
+        list(args.instance),
         timeout=args.timeout,
+        memory_limit=args.memory_limit,
+        mode=args.mode,
         max_horizon=args.max_horizon,
         start_horizon=_start(args.start_horizon),
         satisficing=args.satisficing,
@@ -93,6 +219,13 @@ def run(args: argparse.Namespace) -> int:
         configuration=args.config,
         constants=_constants(args.const),
     )
+    if isinstance(result, Memout):
+        if args.json:
+            json.dump(result.to_json(), sys.stdout)
+            sys.stdout.write("\n")
+        else:
+            sys.stdout.write(f"{result.message}: {result.seconds:.2f} s\n")
+        return EXIT_MEMOUT
     if args.json:
         json.dump(result.to_json(), sys.stdout)
         sys.stdout.write("\n")
@@ -101,12 +234,23 @@ def run(args: argparse.Namespace) -> int:
     return result.exit_status
 
 
+def _seconds(value: object) -> str:
+    return f"{value:.2f} s" if isinstance(value, int | float) else "?"
+
+
 def render(result: Plan) -> str:
     s = result.stats
-    timing = (
-        f"{s['total_s']:.2f} s (ground {s['ground_s']:.2f} s, solve {s['solve_s']:.2f} s), "
-        f"{s['horizons']} horizon{'s' if s['horizons'] != 1 else ''} tried, {s['mode']}"
-    )
+    if s.get("killed"):
+        timing = (
+            f"{s['total_s']:.2f} s (killed at the time limit while grounding or solving), "
+            f"{s['mode']}"
+        )
+    else:
+        timing = (
+            f"{s['total_s']:.2f} s (ground {_seconds(s['ground_s'])}, solve "
+            f"{_seconds(s['solve_s'])}), {s['horizons']} horizon"
+            f"{'s' if s['horizons'] != 1 else ''} tried, {s['mode']}"
+        )
     if result.status == "no_plan":
         return f"no plan up to the maximum horizon: {timing}\n"
     if result.status == "timeout":
