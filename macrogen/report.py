@@ -2,12 +2,15 @@
 
 A run counts as solved only when its status is ``solved``. Its PAR10 time is its wall-clock
 time if solved, else ten times its timeout; a cell's PAR10 is the mean over its runs, its
-coverage the percentage of its runs solved. Tables have one row per number of links, one
-column per encoding, and one table per number of angles.
+coverage the percentage of its runs solved. A cell is one encoding on one instance family
+(the class of an instance: its directory). Tables have one column per encoding; families of
+the articulated-object layout (``<links>_<angles>``) make the study's tables, one row per
+number of links and one table per number of angles; other families make one table with a
+row per family.
 
->>> cell = summarise_cell("std", 3, 4, solved_times=[2.0, 4.0], penalties=[100.0])
->>> (cell.solved, round(cell.coverage, 2), round(cell.par10, 2))
-(2, 66.67, 35.33)
+>>> cell = summarise_cell("std", "3_4", solved_times=[2.0, 4.0], penalties=[100.0])
+>>> (cell.solved, round(cell.coverage, 2), round(cell.par10, 2), cell.links, cell.angles)
+(2, 66.67, 35.33, 3, 4)
 
 Which rows count (:func:`select_records`): per encoding, the configuration (encoding hash,
 mode, timeout, planner arguments) of its latest run; of that configuration, the latest run
@@ -20,6 +23,7 @@ import csv
 import io
 import json
 import os
+import re
 import statistics
 from collections import defaultdict
 from collections.abc import Iterable, Mapping, Sequence
@@ -29,6 +33,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from macrogen.bench.store import Record
+from macrogen.bench.tasks import class_parameters
 from macrogen.errors import InputError, SourceLocation
 from macrogen.fileio import atomic_output
 
@@ -63,20 +68,29 @@ def par10_time(record: Record) -> float:
 
 @dataclass(frozen=True)
 class Cell:
-    """One encoding on one class of instances."""
+    """One encoding on one family of instances (``links``/``angles``: the family's
+    parameters in the articulated-object layout, else None)."""
 
     encoding: str
-    links: int
-    angles: int
+    family: str
     instances: int
     solved: int
     coverage: float  # percent
     par10: float  # seconds
     median: float | None = None  # seconds, of the solved runs; None when none solved
 
+    @property
+    def links(self) -> int | None:
+        return class_parameters(self.family)[0]
+
+    @property
+    def angles(self) -> int | None:
+        return class_parameters(self.family)[1]
+
     def to_json(self) -> dict[str, Any]:
         return {
             "encoding": self.encoding,
+            "family": self.family,
             "links": self.links,
             "angles": self.angles,
             "instances": self.instances,
@@ -92,8 +106,7 @@ class Cell:
 
 def summarise_cell(
     encoding: str,
-    links: int,
-    angles: int,
+    family: str,
     solved_times: Sequence[float],
     penalties: Sequence[float],
 ) -> Cell:
@@ -105,8 +118,7 @@ def summarise_cell(
     median = statistics.median(solved_times) if solved_times else None
     return Cell(
         encoding,
-        links,
-        angles,
+        family,
         count,
         len(solved_times),
         100.0 * len(solved_times) / count,
@@ -115,29 +127,48 @@ def summarise_cell(
     )
 
 
+def _family_key(family: str) -> tuple[int, int, int, list[tuple[int, int | str]]]:
+    links, angles = class_parameters(family)
+    if links is not None and angles is not None:
+        return (0, angles, links, [])
+    parts = re.split(r"(\d+)", family)
+    return (1, 0, 0, [(0, int(t)) if t.isdigit() else (1, t) for t in parts if t])
+
+
 @dataclass(frozen=True)
 class Summary:
-    """The cells of a report, its columns, and the size of each class."""
+    """The cells of a report, its columns, and the size of each family."""
 
     encodings: tuple[str, ...]
     cells: tuple[Cell, ...]
-    class_sizes: Mapping[tuple[int, int], int]  # (links, angles) -> distinct instances
+    class_sizes: Mapping[str, int]  # family -> distinct instances
     timeouts: tuple[float, ...]
     notes: tuple[str, ...] = ()
 
     @property
     def angles(self) -> list[int]:
-        return sorted({a for _, a in self.class_sizes})
+        """The numbers of angles of the articulated-object families."""
+        return sorted({a for f in self.class_sizes if (a := class_parameters(f)[1]) is not None})
 
-    def links(self, angles: int) -> list[int]:
-        return sorted(n for n, a in self.class_sizes if a == angles)
+    def links(self, angles: int) -> list[tuple[int, str]]:
+        """(links, family) of the articulated-object families with ``angles`` angles."""
+        found = [(class_parameters(f)[0], f) for f in self.class_sizes]
+        return sorted(
+            (n, f) for n, f in found if n is not None and class_parameters(f)[1] == angles
+        )
 
-    def cell(self, encoding: str, links: int, angles: int) -> Cell | None:
-        return self._index.get((encoding, links, angles))
+    @property
+    def other_families(self) -> list[str]:
+        """The families that are not of the articulated-object layout, by name."""
+        others = [f for f in self.class_sizes if class_parameters(f)[0] is None]
+        return sorted(others, key=_family_key)
+
+    def cell(self, encoding: str, family: str) -> Cell | None:
+        return self._index.get((encoding, family))
 
     @cached_property
-    def _index(self) -> dict[tuple[str, int, int], Cell]:
-        return {(c.encoding, c.links, c.angles): c for c in self.cells}
+    def _index(self) -> dict[tuple[str, str], Cell]:
+        return {(c.encoding, c.family): c for c in self.cells}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -203,21 +234,21 @@ def summarise(
     records: Iterable[Record], columns: Sequence[str], notes: Sequence[str] = ()
 ) -> Summary:
     """The cells of ``records`` (one run per encoding and instance, see :func:`select_records`)."""
-    groups: dict[tuple[str, int, int], list[Record]] = defaultdict(list)
-    members: dict[tuple[int, int], set[str]] = defaultdict(set)
+    groups: dict[tuple[str, str], list[Record]] = defaultdict(list)
+    members: dict[str, set[str]] = defaultdict(set)
     timeouts: set[float] = set()
     for r in records:
-        groups[(r.encoding, r.links, r.angles)].append(r)
-        members[(r.links, r.angles)].add(r.instance)
+        groups[(r.encoding, r.family)].append(r)
+        members[r.family].add(r.instance)
         timeouts.add(r.timeout_s)
     cells = []
     for name in columns:
-        for links, angles in sorted(members, key=lambda c: (c[1], c[0])):
-            runs = groups.get((name, links, angles))
+        for family in sorted(members, key=_family_key):
+            runs = groups.get((name, family))
             if runs:
                 solved = [r.wall_s for r in runs if r.solved]
                 penalties = [par10_time(r) for r in runs if not r.solved]
-                cells.append(summarise_cell(name, links, angles, solved, penalties))
+                cells.append(summarise_cell(name, family, solved, penalties))
     sizes = {cls: len(names) for cls, names in members.items()}
     return Summary(tuple(columns), tuple(cells), sizes, tuple(sorted(timeouts)), tuple(notes))
 
@@ -230,8 +261,17 @@ def summarise(
 class _Table:
     metric: str  # "coverage", "par10" or "median"
     title: str
-    angles: int
-    rows: list[tuple[int, int, list[Cell | None]]]  # links, instances, a cell per encoding
+    angles: int | None  # None: the table of the other families
+    # links (or the family's name), the family, its instances, a cell per encoding
+    rows: list[tuple[str, str, int, list[Cell | None]]]
+
+    @property
+    def heading(self) -> str:
+        return f"{self.angles} angles" if self.angles is not None else "other families"
+
+    @property
+    def label(self) -> str:
+        return "links" if self.angles is not None else "family"
 
 
 def _seconds(values: Sequence[float]) -> str:
@@ -258,13 +298,21 @@ def _tables(summary: Summary) -> list[_Table]:
         for angles in summary.angles:
             rows = [
                 (
-                    links,
-                    summary.class_sizes[(links, angles)],
-                    [summary.cell(e, links, angles) for e in summary.encodings],
+                    str(links),
+                    family,
+                    summary.class_sizes[family],
+                    [summary.cell(e, family) for e in summary.encodings],
                 )
-                for links in summary.links(angles)
+                for links, family in summary.links(angles)
             ]
             tables.append(_Table(metric, titles[metric], angles, rows))
+        others = summary.other_families
+        if others:
+            rows = [
+                (f, f, summary.class_sizes[f], [summary.cell(e, f) for e in summary.encodings])
+                for f in others
+            ]
+            tables.append(_Table(metric, titles[metric], None, rows))
     return tables
 
 
@@ -278,7 +326,7 @@ def _value(cell: Cell | None, metric: str, size: int, mark: str) -> str:
 
 
 def _incomplete(summary: Summary) -> bool:
-    return any(c.instances < summary.class_sizes[(c.links, c.angles)] for c in summary.cells)
+    return any(c.instances < summary.class_sizes[c.family] for c in summary.cells)
 
 
 _FOOTNOTE = "fewer runs than instances in the class: the figure covers the runs made"
@@ -291,12 +339,15 @@ def _markdown(summary: Summary) -> str:
         if table.metric != metric:
             metric = table.metric
             out += [f"## {table.title}", ""]
-        out += [f"### {table.angles} angles", ""]
-        out.append("| links | instances | " + " | ".join(summary.encodings) + " |")
-        out.append("|---:|---:|" + "---:|" * len(summary.encodings))
-        for links, size, cells in table.rows:
+        out += [f"### {table.heading}", ""]
+        out.append(f"| {table.label} | instances | " + " | ".join(summary.encodings) + " |")
+        out.append(
+            ("|---:|---:|" if table.angles is not None else "|---|---:|")
+            + "---:|" * len(summary.encodings)
+        )
+        for label, _, size, cells in table.rows:
             values = [_value(c, table.metric, size, "\\*") for c in cells]
-            out.append(f"| {links} | {size} | " + " | ".join(values) + " |")
+            out.append(f"| {label} | {size} | " + " | ".join(values) + " |")
         out.append("")
     if _incomplete(summary):
         out += [f"\\* {_FOOTNOTE}.", ""]
@@ -306,12 +357,27 @@ def _markdown(summary: Summary) -> str:
 def _csv(summary: Summary) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["table", "angles", "links", "instances", *summary.encodings])
+    # the family column only when some family is not <links>_<angles>: the study's CSV as it was
+    named = bool(summary.other_families)
+    writer.writerow(
+        [
+            "table",
+            *(["family"] if named else []),
+            "angles",
+            "links",
+            "instances",
+            *summary.encodings,
+        ]
+    )
     for table in _tables(summary):
-        for links, size, cells in table.rows:
+        for label, family, size, cells in table.rows:
             numbers = [None if c is None else c.metric(table.metric) for c in cells]
             values = ["" if n is None else round(n, 3) for n in numbers]
-            writer.writerow([table.metric, table.angles, links, size, *values])
+            if table.angles is None:
+                where: list[object] = [family, "", ""]
+            else:
+                where = [*([family] if named else []), table.angles, label]
+            writer.writerow([table.metric, *where, size, *values])
     return buffer.getvalue()
 
 
@@ -329,22 +395,24 @@ def _tex(text: str) -> str:
 def _latex(summary: Summary) -> str:
     out = ["% Written by `macrogen report`; the tables need \\usepackage{booktabs}.", ""]
     for table in _tables(summary):
-        header = " & ".join(["Links", "Instances", *(_tex(e) for e in summary.encodings)])
+        first = table.label.capitalize()
+        header = " & ".join([first, "Instances", *(_tex(e) for e in summary.encodings)])
+        label = table.angles if table.angles is not None else "families"
         out += [
             "\\begin{table}[ht]",
             "  \\centering",
-            f"  \\caption{{{_tex(table.title)}, {table.angles} angles}}",
-            f"  \\label{{tab:{table.metric}-{table.angles}}}",
+            f"  \\caption{{{_tex(table.title)}, {table.heading}}}",
+            f"  \\label{{tab:{table.metric}-{label}}}",
             f"  \\begin{{tabular}}{{rr{'r' * len(summary.encodings)}}}",
             "    \\toprule",
             f"    {header} \\\\",
             "    \\midrule",
         ]
-        for links, size, cells in table.rows:
+        for label, _, size, cells in table.rows:
             values = [_value(c, table.metric, size, "$^{*}$") for c in cells]
             out.append(
                 "    "
-                + " & ".join([str(links), str(size), *values]).replace(_MISSING, "--")
+                + " & ".join([_tex(label), str(size), *values]).replace(_MISSING, "--")
                 + " \\\\"
             )
         out += ["    \\bottomrule", "  \\end{tabular}", "\\end{table}", ""]
@@ -356,7 +424,7 @@ def _latex(summary: Summary) -> str:
 def _json(summary: Summary) -> str:
     cells = sorted(
         summary.cells,
-        key=lambda c: (c.angles, c.links, summary.encodings.index(c.encoding)),
+        key=lambda c: (_family_key(c.family), summary.encodings.index(c.encoding)),
     )
     return json.dumps([c.to_json() for c in cells], indent=2) + "\n"
 

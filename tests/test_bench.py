@@ -256,15 +256,19 @@ def test_instances_in_the_published_layout(tmp_path: Path) -> None:
             "2_4/x.lp": "c.",
             "2_6/x.lp": "d.",
             "2_4/notes.txt": "not an instance",
-            "misc/y.lp": "not in a class directory",
+            "misc/y.lp": "a family of another name",
+            "misc/deeper/z.lp": "not in a family directory",
+            "bad name!/w.lp": "not a family's name",
         },
     )
     found = discover_instances(root)
-    assert [(i.links, i.angles, i.name) for i in found] == [
-        (2, 4, "2_4/x.lp"),
-        (2, 6, "2_6/x.lp"),
-        (10, 4, "10_4/i9.asp"),
-        (10, 4, "10_4/i10.lp"),
+    # articulated classes by (links, angles), then the other families by name
+    assert [(i.family, i.links, i.angles, i.name) for i in found] == [
+        ("2_4", 2, 4, "2_4/x.lp"),
+        ("2_6", 2, 6, "2_6/x.lp"),
+        ("10_4", 10, 4, "10_4/i9.asp"),
+        ("10_4", 10, 4, "10_4/i10.lp"),
+        ("misc", None, None, "misc/y.lp"),
     ]
     assert [i.name for i in discover_instances(root / "10_4")] == ["10_4/i9.asp", "10_4/i10.lp"]
 
@@ -272,7 +276,7 @@ def test_instances_in_the_published_layout(tmp_path: Path) -> None:
 def test_no_instances_or_no_directory_are_input_errors(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="no such instance directory"):
         discover_instances(tmp_path / "absent")
-    write_instances(tmp_path / "empty", {"x/readme.lp": "."})
+    write_instances(tmp_path / "empty", {"x/readme.txt": ".", "y/z/deep.lp": "."})
     with pytest.raises(InputError, match="no instances found"):
         discover_instances(tmp_path / "empty")
 
@@ -589,7 +593,10 @@ def test_identical_instance_files_are_two_instances(tmp_path: Path, fake: list[s
 
 
 def run_cli(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    code = main(args)
+    try:
+        code = main(args)
+    except SystemExit as stop:  # a usage error (argparse)
+        code = int(stop.code or 0)
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -619,7 +626,11 @@ def test_cli_bench_and_exit_status(
         (["--mode", "sideways"], "unknown mode"),
         (["--db", "{tmp}/notes.txt"], "not a macrogen results store"),
         (["--retry", "lost"], "unknown status"),
-        (["--timeout", "0"], "timeout must be positive"),
+        (["--timeout", "0"], "--timeout: expected a positive, finite number"),
+        (["--timeout", "nan"], "--timeout: expected a positive, finite number"),
+        (["--memory-limit", "lots"], "--memory-limit: expected megabytes"),
+        (["--jobs", "0"], "--jobs: expected an integer from 1"),
+        (["--db", "{enc}"], "is the input"),
         (["--plan-args", '"unclosed'], "cannot read --plan-args"),
     ],
 )
@@ -632,6 +643,7 @@ def test_cli_bad_input_is_one_line(
     args = {"--encodings": specs[0], "--instances": str(root), "--db": str(tmp_path / "r.sqlite")}
     for key, value in zip(extra[::2], extra[1::2], strict=True):
         args[key] = value.replace("{tmp}", str(tmp_path))
+        args[key] = args[key].replace("{enc}", specs[0].split(",")[0].split("=")[1])
     code, out, err = run_cli(["bench", *[w for kv in args.items() for w in kv]], capsys)
     assert code == 2 and out == ""
     assert message in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
@@ -670,7 +682,7 @@ def test_an_interrupt_stops_children_keeps_results_and_resumes(
     finally:
         if bench.poll() is None:
             bench.kill()
-    assert bench.returncode == 130 and "kept 1 finished runs" in err
+    assert bench.returncode == 128 + sig and "kept 1 finished runs" in err
     assert eventually(lambda: not alive(int(pidfile.read_text())), 5.0)
     assert stored() == 1
     flag.write_text("go")
@@ -767,7 +779,7 @@ def test_a_cancelled_array_task_stops_its_planner(tmp_path: Path, fake: list[str
     finally:
         if task.poll() is None:
             task.kill()
-    assert task.returncode == 130
+    assert task.returncode == 143  # SIGTERM: stopped, cleaned up, 128 + 15
     assert eventually(lambda: not alive(int(pidfile.read_text())), 5.0)
     assert not result_path(tmp_path / "job", 2).exists()
 

@@ -13,6 +13,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from macrogen.bench import Record, Store
+from macrogen.bench.tasks import class_parameters
 from macrogen.cli import main
 from macrogen.report import (
     cactus_figure,
@@ -39,7 +40,7 @@ def record(
     finished: str = "2024-05-01T10:00:00.000+00:00",
 ) -> Record:
     cls = instance.split("/")[0]
-    links, angles = (int(x) for x in cls.split("_"))
+    links, angles = class_parameters(cls)
     return Record(
         encoding=encoding,
         encoding_hash=encoding_hash or f"hash-{encoding}",
@@ -47,6 +48,7 @@ def record(
         instance=instance,
         instance_path=f"/data/{instance}",
         instance_hash=f"hash-{instance}",
+        family=cls,
         links=links,
         angles=angles,
         mode=mode,
@@ -155,7 +157,17 @@ def test_json_is_one_flat_list_of_rows(db: Path, capsys: pytest.CaptureFixture[s
     rows = json.loads(out)
     assert all(
         set(r)
-        == {"encoding", "links", "angles", "instances", "solved", "coverage", "par10", "median_s"}
+        == {
+            "encoding",
+            "family",
+            "links",
+            "angles",
+            "instances",
+            "solved",
+            "coverage",
+            "par10",
+            "median_s",
+        }
         for r in rows
     )
     assert [(r["angles"], r["links"], r["encoding"]) for r in rows] == [
@@ -321,7 +333,7 @@ def test_summaries_agree_with_the_definitions(runs: list[tuple[bool, float]]) ->
     # Solving one more run never raises PAR10.
     if len(solved) < len(runs):
         better = summarise_cell(
-            "e", 2, 4, [*solved, TIMEOUT], [100.0] * (len(runs) - len(solved) - 1)
+            "e", "2_4", [*solved, TIMEOUT], [100.0] * (len(runs) - len(solved) - 1)
         )
         assert better.par10 <= cell.par10
     assert len(json.loads(render(summarise(rows, ["e"]), "json"))) == 1

@@ -1,12 +1,14 @@
 """Benchmarks: every (encoding, instance) pair planned in its own process, results in SQLite.
 
 - :mod:`macrogen.bench.tasks`: encodings (``NAME=PATH[+PATH],...``), instances
-  (``DIR/<links>_<angles>/*.lp``), settings and the pairs;
+  (``DIR/<family>/*.lp``, e.g. ``DIR/<links>_<angles>/*.lp``), settings and the pairs;
 - :mod:`macrogen.bench.runner`: the planner's command line, one run under limits, a pool;
-- :mod:`macrogen.bench.store`: the SQLite store, one row per finished run;
+- :mod:`macrogen.bench.store`: the SQLite store, one row per finished run, and the claims
+  that let several processes share one store;
 - :mod:`macrogen.bench.slurm`: a Slurm job array and the merge of its results.
 
-:func:`run_benchmark` is what ``macrogen bench`` does on one machine.
+:func:`run_benchmark` is what ``macrogen bench`` does on one machine (several of them may
+run on one store at once: they share the pairs).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from dataclasses import dataclass
 
 from macrogen.bench.runner import (
     DEFAULT_PLANNER,
+    TERM_GRACE_S,
     Environment,
     RunResult,
     current_environment,
@@ -62,13 +65,22 @@ __all__ = [
 ]
 
 
+# A claim is stale, and another process takes the pair over, this long after the longest
+# a run may take (its timeout, the runner's grace, the stop's grace): its process is gone.
+CLAIM_MARGIN_S = 60.0
+
+
 @dataclass(frozen=True)
 class BenchSummary:
-    """What one benchmark invocation did: pairs in all, pairs skipped, statuses of the runs."""
+    """What one benchmark invocation did: pairs in all, pairs skipped (stored before it
+    started), pairs that another process ran or runs, statuses of the runs, and the first
+    run that ended in error."""
 
     pairs: int
     skipped: int
     statuses: dict[str, int]
+    elsewhere: int = 0
+    first_error: Record | None = None
 
     @property
     def ran(self) -> int:
@@ -76,7 +88,10 @@ class BenchSummary:
 
     def __str__(self) -> str:
         counts = ", ".join(f"{self.statuses.get(s, 0)} {s}" for s in STATUSES)
-        return f"{self.pairs} pairs, {self.skipped} already stored, {self.ran} run: {counts}"
+        other = f", {self.elsewhere} run by another process" if self.elsewhere else ""
+        return (
+            f"{self.pairs} pairs, {self.skipped} already stored{other}, {self.ran} run: {counts}"
+        )
 
 
 def pending_tasks(
@@ -99,21 +114,47 @@ def run_benchmark(
     progress: bool | None = None,
     on_record: Callable[[Record], None] | None = None,
 ) -> BenchSummary:
-    """Run every pair not in ``store`` yet, writing each row as its run ends."""
+    """Run every pair not in ``store`` yet, writing each row as its run ends.
+
+    Each pair is claimed in the store just before it starts, so that another benchmark on the
+    same store (or a resumed one) never runs it too; the claims left when this returns or
+    raises are dropped.
+    """
     store.register_encodings(e.name for e in encodings)
     tasks = make_tasks(encodings, instances, settings)
-    stored = store.statuses()
-    todo = pending_tasks(tasks, stored, retry)
+    stored = store.stored()
+    todo = pending_tasks(tasks, {k: status for k, (status, _) in stored.items()}, retry)
     env = current_environment()
     statuses: Counter[str] = Counter()
+    elsewhere = 0
+    errors: list[Record] = []
+    stale_after = settings.timeout + settings.grace + TERM_GRACE_S + CLAIM_MARGIN_S
+
+    def claim(task: Task) -> bool:
+        nonlocal elsewhere
+        row = stored.get(task.key)
+        if store.claim(task.key, stale_after=stale_after, replaceable=row[1] if row else None):
+            return True
+        elsewhere += 1
+        return False
 
     def keep(task: Task, result: RunResult) -> None:
+        nonlocal elsewhere
         record = record_for(task, result, env)
-        store.put(record, replace=task.key in stored)
+        if not store.put(record, replace=task.key in stored):
+            elsewhere += 1  # stored meanwhile by another writer (a --collect): theirs is kept
+            return
         statuses[record.status] += 1
+        if record.status == "error" and not errors:
+            errors.append(record)
         if on_record is not None:
             on_record(record)
 
     skipped = len(tasks) - len(todo)
-    run_tasks(todo, keep, jobs=jobs, planner=planner, progress=progress, skipped=skipped)
-    return BenchSummary(len(tasks), skipped, dict(statuses))
+    try:
+        run_tasks(
+            todo, keep, jobs=jobs, planner=planner, progress=progress, skipped=skipped, claim=claim
+        )
+    finally:
+        store.release_claims()
+    return BenchSummary(len(tasks), skipped, dict(statuses), elsewhere, next(iter(errors), None))

@@ -7,24 +7,31 @@ line is built by :func:`planner_command` only. Limits are enforced in the parent
 - time: the child gets ``--timeout S``; at ``S + grace`` the parent kills its process group
   (the child runs in a session of its own) and records ``timeout``;
 - memory: ``RLIMIT_AS`` is set in the child before it starts (``preexec_fn``); a child that
-  dies of ``MemoryError`` or ``std::bad_alloc``, or of ``SIGKILL`` under the limit, is
-  recorded as ``memout``;
+  says ``memout``, dies of ``MemoryError`` or ``std::bad_alloc``, of ``SIGKILL`` under the
+  limit, or cannot even load its program under the limit, is recorded as ``memout``;
+- the child dies with the parent (``PR_SET_PDEATHSIG``, see :mod:`macrogen.processes`): a
+  benchmark killed with ``kill -9`` takes its running planners with it;
 - peak memory is the planner's own high-water mark (``VmHWM``, see :mod:`macrogen.memory`):
   the larger of what the planner reports in its stats and what the parent samples from
-  ``/proc`` while it runs; ``wait4``'s ``ru_maxrss`` is used only where there is no ``/proc``
-  (it includes the parent's size at the fork). CPU times come from ``os.wait4``.
+  ``/proc`` while it runs (None when the planner ended before either); ``wait4``'s
+  ``ru_maxrss`` is used only where there is no ``/proc`` (it includes the parent's size at
+  the fork). CPU times come from ``os.wait4``.
 
 :func:`run_tasks` runs pairs on a thread pool (each thread waits on one subprocess) and hands
-each result to a callback in the calling thread, which is the store's only writer. On
-Ctrl-C it stops the running children (SIGTERM, then SIGKILL) and keeps what finished.
+each result to a callback in the calling thread, which is the store's only writer in this
+process; a ``claim`` callback, also called in that thread just before a pair starts, lets
+the store hand each pair to one process only. On Ctrl-C or SIGTERM it stops the running
+children (SIGTERM, then SIGKILL) and keeps what finished.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
 import platform
+import re
 import resource
 import select
 import signal
@@ -34,6 +41,7 @@ import tempfile
 import threading
 import time
 from collections.abc import Callable, Sequence
+from collections import deque
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -46,11 +54,13 @@ from macrogen.bench.store import Record
 from macrogen.bench.tasks import Task
 from macrogen.errors import InputError
 from macrogen.memory import peak_rss_kib
+from macrogen.processes import die_with_parent
 
 __all__ = [
     "DEFAULT_PLANNER",
     "EXIT_CODES",
     "STDERR_TAIL",
+    "TERM_GRACE_S",
     "Environment",
     "RunResult",
     "Verdict",
@@ -63,12 +73,15 @@ __all__ = [
 ]
 
 DEFAULT_PLANNER: tuple[str, ...] = (sys.executable, "-m", "macrogen", "plan")
-# The planner's exit status for each status it prints.
-EXIT_CODES = {"solved": 0, "no_plan": 1, "timeout": 3}
+# The planner's exit status for each status it prints (2, bad input, prints status "error").
+EXIT_CODES = {"solved": 0, "no_plan": 1, "timeout": 3, "memout": 4}
 STDERR_TAIL = 4000  # characters of stderr kept with each run
 _TICK = 0.1  # how often a waiting thread looks at the stop flag (seconds)
-_TERM_GRACE = 2.0  # after SIGTERM, seconds before SIGKILL when stopping on Ctrl-C
+TERM_GRACE_S = 2.0  # after SIGTERM, seconds before SIGKILL when stopping on Ctrl-C
 _MEMORY_SIGNS = ("MemoryError", "bad_alloc")
+# what a program says when it cannot even start under an address-space limit
+_LOADER_SIGNS = ("failed to map segment", "annot allocate memory", "out of memory")
+_LOCATED = re.compile(r"^\S+:\d+:\d+: ")
 
 
 def planner_command(task: Task, planner: Sequence[str] = DEFAULT_PLANNER) -> list[str]:
@@ -124,7 +137,7 @@ class RunResult:
     wall_s: float
     user_s: float
     sys_s: float
-    peak_rss_kib: int
+    peak_rss_kib: int | None
     exit_code: int | None
     message: str
     stderr_tail: str
@@ -142,6 +155,7 @@ def record_for(task: Task, result: RunResult, env: Environment) -> Record:
         instance=task.instance.name,
         instance_path=str(task.instance.path),
         instance_hash=task.instance.sha256,
+        family=task.instance.family,
         links=task.instance.links,
         angles=task.instance.angles,
         mode=s.mode,
@@ -236,8 +250,13 @@ def classify(
         return Verdict("memout", "out of memory (the planner reported it)", payload)
     if exit_code == -signal.SIGKILL and memory_limited:
         return Verdict("memout", "killed by SIGKILL under the memory limit", payload)
+    if memory_limited and exit_code > 0 and any(sign in stderr for sign in _LOADER_SIGNS):
+        return Verdict("memout", "the planner could not start under the memory limit", payload)
     if exit_code == 2:
-        return Verdict("error", "the planner rejected its input (exit status 2)", payload)
+        why = _reason(payload, stderr)
+        return Verdict(
+            "error", "the planner rejected its input" + (f": {why}" if why else ""), payload
+        )
     if exit_code < 0:
         return Verdict("error", f"the planner died of {_signal_name(exit_code)}", payload)
     if payload is None:
@@ -247,8 +266,26 @@ def classify(
     )
 
 
+def _reason(payload: dict[str, Any] | None, stderr: str) -> str:
+    """The planner's own account of an error: the line of its JSON error, else the first
+    ``file:line:col:`` line of its stderr, else its last line."""
+    if payload is not None and payload.get("status") == "error":
+        message = str(payload.get("message", ""))
+        where = payload.get("location")
+        if isinstance(where, dict) and where.get("file"):
+            place = ":".join(str(where[k]) for k in ("file", "line", "column") if where.get(k))
+            return f"{place}: {message}"
+        if message:
+            return message
+    lines = [line.strip() for line in stderr.splitlines() if line.strip()]
+    located = [line for line in lines if _LOCATED.match(line)]
+    return (located or lines[-1:] or [""])[0]
+
+
 def _answer(payload: dict[str, Any], wall_s: float, timeout: float) -> Verdict:
     status = str(payload["status"])
+    if status == "memout":
+        return Verdict("memout", str(payload.get("message") or "out of memory"), payload)
     if status == "solved" and not _is_int(payload.get("length")):
         return Verdict("error", "the planner said solved but gave no integer length", payload)
     if status in ("solved", "no_plan") and wall_s > timeout:
@@ -277,7 +314,9 @@ class _End(Enum):
 
 
 def _child_limits(memory_mb: int | None) -> Callable[[], None]:
-    """What the child runs before the planner: the memory limit, and no core dumps."""
+    """What the child runs before the planner: death with this process, the memory limit,
+    and no core dumps."""
+    parent = os.getpid()
     limit: int | None = None
     if memory_mb is not None:
         limit = memory_mb * 1024 * 1024
@@ -287,6 +326,7 @@ def _child_limits(memory_mb: int | None) -> Callable[[], None]:
     _soft_core, hard_core = resource.getrlimit(resource.RLIMIT_CORE)
 
     def set_limits() -> None:
+        die_with_parent(parent)
         resource.setrlimit(resource.RLIMIT_CORE, (0, hard_core))
         if limit is not None:
             resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
@@ -342,7 +382,7 @@ def _signal_group(pid: int, sig: int) -> None:
 
 def _stop_gently(pid: int) -> None:
     _signal_group(pid, signal.SIGTERM)
-    if _await_exit(pid, time.monotonic() + _TERM_GRACE, threading.Event()) is not _End.EXITED:
+    if _await_exit(pid, time.monotonic() + TERM_GRACE_S, threading.Event()) is not _End.EXITED:
         _signal_group(pid, signal.SIGKILL)
 
 
@@ -353,6 +393,10 @@ def _now() -> str:
 def _read_all(handle: IO[bytes]) -> str:
     handle.seek(0)
     return handle.read().decode("utf-8", errors="replace")
+
+
+class _NoMemory(Exception):
+    """The planner could not be started under the memory limit."""
 
 
 def _spawn(
@@ -368,6 +412,8 @@ def _spawn(
             preexec_fn=_child_limits(memory_mb),
         )
     except OSError as exc:
+        if memory_mb is not None and exc.errno in (errno.ENOMEM, errno.E2BIG):
+            raise _NoMemory(str(exc.strerror)) from None
         raise InputError(f"cannot start the planner {cmd[0]!r}: {exc.strerror}") from None
 
 
@@ -385,7 +431,10 @@ def run_task(
     started = _now()
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         t0 = time.monotonic()
-        child = _spawn(planner_command(task, planner), s.memory_mb, out, err)
+        try:
+            child = _spawn(planner_command(task, planner), s.memory_mb, out, err)
+        except _NoMemory as exc:
+            return _unstarted(f"the planner could not start under the memory limit: {exc}", t0)
         sampled = [0]
         try:
             end = _await_exit(child.pid, t0 + s.timeout + s.grace, stop, sampled)
@@ -416,6 +465,33 @@ def run_task(
     return _result(verdict, child.returncode, wall, usage, stderr, started, sampled[0])
 
 
+def _unstarted(message: str, t0: float) -> RunResult:
+    now = _now()
+    return RunResult(
+        status="memout",
+        planner_status=None,
+        optimal=None,
+        length=None,
+        plan=None,
+        ground_s=None,
+        solve_s=None,
+        planner_total_s=None,
+        horizons=None,
+        wall_s=time.monotonic() - t0,
+        user_s=0.0,
+        sys_s=0.0,
+        peak_rss_kib=None,
+        exit_code=None,
+        message=message,
+        stderr_tail="",
+        started_at=now,
+        finished_at=now,
+    )
+
+
+_HAVE_PROC = os.path.exists("/proc/self/status")
+
+
 def _result(
     verdict: Verdict,
     exit_code: int,
@@ -429,7 +505,7 @@ def _result(
     raw_stats = payload.get("stats")
     stats: dict[str, Any] = raw_stats if isinstance(raw_stats, dict) else {}
     reported = stats.get("peak_rss_kib")
-    peak = max(sampled_peak, reported if _is_int(reported) else 0)
+    peak = max(sampled_peak, reported if isinstance(reported, int) else 0)
     optimal = payload.get("optimal")
     length = payload.get("length")
     horizons = stats.get("horizons")
@@ -446,7 +522,8 @@ def _result(
         wall_s=wall,
         user_s=usage.ru_utime,
         sys_s=usage.ru_stime,
-        peak_rss_kib=peak or int(usage.ru_maxrss),
+        # ru_maxrss counts this process's size at the fork: only where /proc cannot do better
+        peak_rss_kib=peak or (None if _HAVE_PROC else int(usage.ru_maxrss)),
         exit_code=exit_code,
         message=verdict.message,
         stderr_tail=stderr[-STDERR_TAIL:],
@@ -489,6 +566,13 @@ class _Progress:
             self._bar.set_postfix_str(self._postfix(), refresh=False)
             self._bar.update(1)
 
+    def elsewhere(self) -> None:
+        """A task that another process runs or ran: it leaves this bar's total."""
+        with self._lock:
+            self._total -= 1
+            self._bar.total = self._total
+            self._bar.set_postfix_str(self._postfix())
+
     def _postfix(self) -> str:
         queued = self._total - self._done - len(self._running)
         shown = ", ".join(self._running[:3])
@@ -508,12 +592,15 @@ def run_tasks(
     planner: Sequence[str] = DEFAULT_PLANNER,
     progress: bool | None = None,
     skipped: int = 0,
+    claim: Callable[[Task], bool] | None = None,
 ) -> None:
     """Run every task, ``jobs`` at a time, calling ``on_result`` in this thread as each ends.
 
-    ``progress``: True shows the bar, False hides it, None shows it when stderr is a terminal.
-    On KeyboardInterrupt the running children are stopped, the results that finished are
-    still handed to ``on_result``, and the interrupt is raised again.
+    ``claim`` (called in this thread just before a task would start) may refuse it: another
+    process runs it or ran it. ``progress``: True shows the bar, False hides it, None shows
+    it when stderr is a terminal. On KeyboardInterrupt (or SIGTERM's
+    :class:`~macrogen.processes.Terminated`) the running children are stopped, the results
+    that finished are still handed to ``on_result``, and the interrupt is raised again.
     """
     stop = threading.Event()
     bar = _Progress(len(tasks), progress, skipped)
@@ -529,14 +616,25 @@ def run_tasks(
             bar.finished(task, result)
         return result
 
+    queue = deque(tasks)
     pool = ThreadPoolExecutor(max_workers=max(1, jobs), thread_name_prefix="bench")
     pending: dict[Future[RunResult | None], Task] = {}
+
+    def start_more() -> None:
+        while len(pending) < max(1, jobs) and queue:
+            task = queue.popleft()
+            if claim is not None and not claim(task):
+                bar.elsewhere()
+                continue
+            pending[pool.submit(work, task)] = task
+
     try:
-        pending = {pool.submit(work, task): task for task in tasks}
+        start_more()
         while pending:
             done, _ = wait(pending, return_when=FIRST_COMPLETED)
             for future in done:
                 _deliver(pending.pop(future), future, on_result)
+            start_more()
     except BaseException:
         stop.set()
         pool.shutdown(wait=True, cancel_futures=True)

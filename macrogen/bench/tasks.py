@@ -1,9 +1,11 @@
 """What a benchmark runs: encodings, instances, settings, and the (encoding, instance) pairs.
 
 Encodings come from ``NAME=PATH,...`` where a path may join several files with ``+`` (the
-first is the encoding, the others are added to it). Instances come from a directory in the
-published layout ``DIR/<links>_<angles>/*.lp`` (or ``*.asp``); the class is read from the
-directory name.
+first is the encoding, the others are added to it). Instances come from a directory of
+families, ``DIR/<family>/*.lp`` (or ``*.asp``): the family (the class of the instance) is the
+name of its directory. The articulated-object domain names its classes ``<links>_<angles>``
+(the published layout); for those, :func:`class_parameters` reads the two numbers, which the
+store keeps in columns of their own and the report lays its tables out by.
 
 >>> Settings(timeout=300, memory_mb=16384, mode="restart").planner_args_json
 '[]'
@@ -29,7 +31,9 @@ __all__ = [
     "RunKey",
     "Settings",
     "Task",
+    "class_parameters",
     "discover_instances",
+    "family_of",
     "load_encoding",
     "load_instance",
     "make_tasks",
@@ -41,7 +45,7 @@ INSTANCE_SUFFIXES = (".lp", ".asp")
 MODES = ("restart", "incremental")
 
 _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*\Z")
-_CLASS = re.compile(r"(\d+)_(\d+)\Z")
+_ARTICULATED = re.compile(r"([1-9][0-9]*)_([1-9][0-9]*)\Z")
 
 # (encoding name, encoding hash, instance name, instance hash, mode, timeout, planner args)
 RunKey = tuple[str, str, str, str, str, float, str]
@@ -81,15 +85,38 @@ class Encoding:
         return json.dumps(parts)
 
 
+def class_parameters(family: str) -> tuple[int | None, int | None]:
+    """``(links, angles)`` of an articulated-object class named ``<links>_<angles>``;
+    ``(None, None)`` for a family of any other name.
+
+    >>> class_parameters("12_8"), class_parameters("blocks")
+    ((12, 8), (None, None))
+    """
+    m = _ARTICULATED.match(family)
+    return (int(m[1]), int(m[2])) if m else (None, None)
+
+
+def family_of(instance_name: str) -> str:
+    """The family of an instance named ``<family>/<file>``."""
+    return instance_name.partition("/")[0] if "/" in instance_name else ""
+
+
 @dataclass(frozen=True)
 class Instance:
-    """One instance file; ``name`` is ``<links>_<angles>/<file>``, its identity in the store."""
+    """One instance file; ``name`` is ``<family>/<file>``, its identity in the store."""
 
     path: Path
     name: str
-    links: int
-    angles: int
+    family: str
     sha256: str
+
+    @property
+    def links(self) -> int | None:
+        return class_parameters(self.family)[0]
+
+    @property
+    def angles(self) -> int | None:
+        return class_parameters(self.family)[1]
 
 
 @dataclass(frozen=True)
@@ -151,8 +178,7 @@ class Task:
             "instance": self.instance.name,
             "instance_path": str(self.instance.path),
             "instance_hash": self.instance.sha256,
-            "links": self.instance.links,
-            "angles": self.instance.angles,
+            "family": self.instance.family,
             "timeout_s": self.settings.timeout,
             "memory_limit_mb": self.settings.memory_mb,
             "grace_s": self.settings.grace,
@@ -165,9 +191,9 @@ class Task:
         """Rebuild a task from :meth:`to_json`, checking that no file changed since."""
         try:
             encoding = load_encoding(data["encoding"], [Path(p) for p in data["encoding_files"]])
-            instance = load_instance(
-                Path(data["instance_path"]), data["instance"], data["links"], data["angles"]
-            )
+            name = str(data["instance"])
+            family = str(data["family"]) if "family" in data else family_of(name)
+            instance = load_instance(Path(data["instance_path"]), name, family)
             settings = Settings(
                 timeout=float(data["timeout_s"]),
                 memory_mb=data["memory_limit_mb"],
@@ -228,8 +254,8 @@ def parse_encodings(specs: Iterable[str]) -> tuple[Encoding, ...]:
     return tuple(encodings)
 
 
-def load_instance(path: Path, name: str, links: int, angles: int) -> Instance:
-    return Instance(path, name, int(links), int(angles), sha256_file(path, "instance"))
+def load_instance(path: Path, name: str, family: str) -> Instance:
+    return Instance(path, name, family, sha256_file(path, "instance"))
 
 
 def _natural(text: str) -> list[tuple[int, int | str]]:
@@ -237,40 +263,58 @@ def _natural(text: str) -> list[tuple[int, int | str]]:
     return [(0, int(tok)) if tok.isdigit() else (1, tok) for tok in re.split(r"(\d+)", text) if tok]
 
 
-def _class_dirs(directory: Path) -> list[tuple[Path, int, int]]:
-    own = _CLASS.match(directory.name)
-    if own and any(_instance_files(directory)):
-        return [(directory, int(own[1]), int(own[2]))]
-    found = []
-    for sub in directory.iterdir():
-        m = _CLASS.match(sub.name)
-        if m and sub.is_dir():
-            found.append((sub, int(m[1]), int(m[2])))
-    return sorted(found, key=lambda c: (c[1], c[2]))
+def _family_order(family: str) -> tuple[int, int, int, list[tuple[int, int | str]]]:
+    """Articulated classes by (links, angles) first, then the other families by name."""
+    links, angles = class_parameters(family)
+    if links is not None and angles is not None:
+        return (0, links, angles, [])
+    return (1, 0, 0, _natural(family))
+
+
+def _family_dirs(directory: Path) -> list[Path]:
+    found = [
+        sub
+        for sub in directory.iterdir()
+        if sub.is_dir() and _NAME.match(sub.name) and _instance_files(sub)
+    ]
+    if not found and _NAME.match(directory.name) and _instance_files(directory):
+        return [directory]  # DIR is one family itself
+    return sorted(found, key=lambda d: _family_order(d.name))
 
 
 def _instance_files(directory: Path) -> list[Path]:
-    files = [p for p in directory.iterdir() if p.suffix in INSTANCE_SUFFIXES and p.is_file()]
+    try:
+        entries = list(directory.iterdir())
+    except OSError:
+        return []
+    files = [p for p in entries if p.suffix in INSTANCE_SUFFIXES and p.is_file()]
     return sorted(files, key=lambda p: _natural(p.name))
 
 
 def discover_instances(directory: str | Path) -> tuple[Instance, ...]:
-    """Every instance of ``DIR/<links>_<angles>/*.lp|*.asp``, by class then file name.
+    """Every instance of ``DIR/<family>/*.lp|*.asp``, by family then file name.
 
-    ``DIR`` may also be one class directory itself (its name is ``<links>_<angles>``).
+    ``DIR`` may also be one family directory itself (when no directory in it holds
+    instances). Families are named like encodings (letters, digits, ``_.-``).
     """
     root = Path(directory).absolute()
     if not root.is_dir():
         what = "not a directory" if root.exists() else "no such instance directory"
         raise InputError(what, SourceLocation(str(directory)))
+    try:
+        families = _family_dirs(root)
+    except OSError as exc:
+        raise InputError(
+            f"cannot read the directory: {exc.strerror}", SourceLocation(str(directory))
+        ) from None
     instances = [
-        load_instance(path, f"{cls.name}/{path.name}", links, angles)
-        for cls, links, angles in _class_dirs(root)
-        for path in _instance_files(cls)
+        load_instance(path, f"{family.name}/{path.name}", family.name)
+        for family in families
+        for path in _instance_files(family)
     ]
     if not instances:
         raise InputError(
-            "no instances found (expected <links>_<angles>/*.lp or *.asp)",
+            "no instances found (expected <family>/*.lp or *.asp, e.g. <links>_<angles>/*.lp)",
             SourceLocation(str(directory)),
         )
     return tuple(instances)

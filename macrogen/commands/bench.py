@@ -10,17 +10,16 @@ from __future__ import annotations
 import argparse
 import os
 import shlex
-import signal
 import sys
-import threading
-from collections.abc import Iterator
-from contextlib import contextmanager
+from collections.abc import Sequence
 from pathlib import Path
-from types import FrameType
 
 from macrogen.bench import (
     DEFAULT_PLANNER,
     STATUSES,
+    BenchSummary,
+    Encoding,
+    Instance,
     Record,
     Settings,
     Store,
@@ -30,9 +29,18 @@ from macrogen.bench import (
     pending_tasks,
     run_benchmark,
 )
-from macrogen.bench.slurm import collect, emit_slurm, run_array_task
+from macrogen.bench.slurm import (
+    RESULTS_DIR,
+    SCRIPT_FILE,
+    TASKS_FILE,
+    collect,
+    emit_slurm,
+    run_array_task,
+)
 from macrogen.bench.tasks import MODES, RunKey
+from macrogen.commands._options import integer, memory_mb, non_negative_seconds, seconds
 from macrogen.errors import InputError
+from macrogen.fileio import Named, files_under, refuse_overwriting, store_files
 
 __all__ = ["register", "run"]
 
@@ -56,22 +64,24 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     )
     what.add_argument("--instances", metavar="DIR", help="DIR/<links>_<angles>/*.lp or *.asp")
     how = parser.add_argument_group("how")
-    how.add_argument("--timeout", type=float, default=300.0, metavar="S", help="default 300")
+    how.add_argument("--timeout", type=seconds, default=300.0, metavar="S", help="default 300")
     how.add_argument(
         "--memory-limit",
-        type=int,
-        default=16384,
+        type=memory_mb,
+        default="16384",
         metavar="MB",
-        help="address-space limit per run, default 16384; 0 for none",
+        help="address-space limit per run (16384, 512MB, 16GB), default 16384; 0 for none",
     )
     how.add_argument(
         "--grace",
-        type=float,
+        type=non_negative_seconds,
         default=10.0,
         metavar="S",
         help="the runner kills a planner still running at timeout + S (default 10)",
     )
-    how.add_argument("--jobs", type=int, default=1, metavar="N", help="runs at a time (default 1)")
+    how.add_argument(
+        "--jobs", type=integer(1, 1024), default=1, metavar="N", help="runs at a time (default 1)"
+    )
     how.add_argument("--mode", default="restart", help=f"{' | '.join(MODES)} (default restart)")
     how.add_argument(
         "--plan-args",
@@ -104,7 +114,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     forms.add_argument("--run-task", metavar="DIR", help="run one array task (the job does this)")
     slurm.add_argument(
         "--task-index",
-        type=int,
+        type=integer(1, 10**9),
         metavar="I",
         help="with --run-task (default: $SLURM_ARRAY_TASK_ID + $MACROGEN_TASK_OFFSET)",
     )
@@ -129,9 +139,8 @@ def _split(text: str, what: str) -> list[str]:
 
 
 def _settings(args: argparse.Namespace) -> Settings:
-    memory = args.memory_limit if args.memory_limit != 0 else None
     planner_args = tuple(_split(args.plan_args, "--plan-args"))
-    return Settings(args.timeout, memory, args.mode, planner_args, args.grace)
+    return Settings(args.timeout, args.memory_limit, args.mode, planner_args, args.grace)
 
 
 def _planner(args: argparse.Namespace) -> list[str]:
@@ -156,25 +165,18 @@ def _require(args: argparse.Namespace) -> None:
         raise InputError("--encodings NAME=PATH,... is required")
     if not args.instances:
         raise InputError("--instances DIR is required")
-    if args.jobs < 1:
-        raise InputError(f"--jobs must be at least 1, not {args.jobs}")
 
 
-@contextmanager
-def _sigterm_interrupts() -> Iterator[None]:
-    """Turn SIGTERM (kill, scancel) into KeyboardInterrupt, so that children are stopped."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
+def _inputs(encodings: Sequence[Encoding], instances: Sequence[Instance]) -> list[Named]:
+    files = [Named(f"encoding {e.name}", f) for e in encodings for f in e.files]
+    return files + [Named("an instance", i.path) for i in instances]
 
-    def interrupt(signum: int, frame: FrameType | None) -> None:
-        raise KeyboardInterrupt
 
-    previous = signal.signal(signal.SIGTERM, interrupt)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
+def _first_error(summary: BenchSummary) -> str:
+    record = summary.first_error
+    if record is None:
+        return ""
+    return f"; the first, {record.encoding} on {record.instance}: {record.message}"
 
 
 def _run_local(args: argparse.Namespace) -> int:
@@ -182,10 +184,11 @@ def _run_local(args: argparse.Namespace) -> int:
     settings = _settings(args)
     encodings = parse_encodings(args.encodings)
     instances = discover_instances(args.instances)
+    refuse_overwriting(store_files("--db", args.db), _inputs(encodings, instances))
     planner = _planner(args)
     retry = _retry(args.retry)
     kept: list[Record] = []
-    with Store.create_or_open(args.db) as store, _sigterm_interrupts():
+    with Store.create_or_open(args.db) as store:
         try:
             summary = run_benchmark(
                 store,
@@ -208,9 +211,10 @@ def _run_local(args: argparse.Namespace) -> int:
     print(f"{summary} -> {args.db}")
     errors = summary.statuses.get("error", 0)
     if errors:
+        runs = "run" if errors == 1 else "runs"
         print(
-            f"macrogen bench: {errors} runs ended in error (see the message and stderr_tail "
-            "columns)",
+            f"macrogen bench: {errors} {runs} ended in error{_first_error(summary)} (every "
+            "message and stderr_tail is in the store)",
             file=sys.stderr,
         )
     return 1 if errors else 0
@@ -219,9 +223,12 @@ def _run_local(args: argparse.Namespace) -> int:
 def _emit(args: argparse.Namespace) -> int:
     _require(args)
     settings = _settings(args)
-    tasks = make_tasks(
-        parse_encodings(args.encodings), discover_instances(args.instances), settings
-    )
+    encodings = parse_encodings(args.encodings)
+    instances = discover_instances(args.instances)
+    job = Path(args.emit_slurm)
+    written = [Named.of("--emit-slurm", job / name) for name in (TASKS_FILE, SCRIPT_FILE)]
+    refuse_overwriting(written, [*_inputs(encodings, instances), *store_files("--db", args.db)])
+    tasks = make_tasks(encodings, instances, settings)
     stored: dict[RunKey, str] = {}
     if Path(args.db).exists():
         with Store.open_existing(args.db) as store:
@@ -235,6 +242,10 @@ def _emit(args: argparse.Namespace) -> int:
 
 
 def _collect(args: argparse.Namespace) -> int:
+    job = Path(args.collect)
+    results = files_under("a result of --collect", [job / RESULTS_DIR], (".json",))
+    read = [Named.of("the tasks of --collect", job / TASKS_FILE), *results]
+    refuse_overwriting(store_files("--db", args.db), read)
     with Store.create_or_open(args.db) as store:
         summary = collect(args.collect, store)
     print(f"{summary.added} rows added, {summary.present} already stored -> {args.db}")
@@ -267,8 +278,7 @@ def _task_index(args: argparse.Namespace) -> int:
 
 def _run_task(args: argparse.Namespace) -> int:
     index = _task_index(args)
-    with _sigterm_interrupts():
-        written = run_array_task(args.run_task, index)
+    written = run_array_task(args.run_task, index)
     print(f"task {index}: " + (f"-> {written}" if written else "result already there"))
     return 0
 
