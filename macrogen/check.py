@@ -34,7 +34,6 @@ import os
 import random
 import time
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -47,6 +46,7 @@ from macrogen.errors import InputError, SourceLocation, SpecError
 from macrogen.model import ActionSchema, Atom, Domain, Num, Str, Sym, Term, Var, term_vars
 from macrogen.plan import Program, load_program
 from macrogen.plan import plan as find_plan
+from macrogen.processes import worker_pool
 from macrogen.spec import MacroExpansion, MacroSpec, read_spec
 from macrogen.timing import atoms_of, key, offset_in
 
@@ -1536,6 +1536,12 @@ def _check_one(setup: _Setup, instance: str, deadline_left: float | None) -> Ins
     return _InstanceCheck(setup, instance, deadline).run()
 
 
+def _check_until(setup: _Setup, instance: str, end: float | None) -> InstanceResult:
+    """In a worker: the check of one instance, to end by the wall-clock time ``end`` (the
+    time left is taken when the instance starts, not when it was queued)."""
+    return _check_one(setup, instance, None if end is None else end - time.time())
+
+
 # ---------------------------------------------------------------------------------------------
 # the whole check
 
@@ -1594,8 +1600,10 @@ def check(
             if fail_fast and r.differences:
                 break
     else:
-        with ProcessPoolExecutor(max_workers=min(jobs, len(files))) as pool:
-            futures = [pool.submit(_check_one, setup, f, left()) for f in files]
+        # workers that die with this process and are killed, not awaited, on an interrupt
+        with worker_pool(min(jobs, len(files))) as pool:
+            end = None if timeout is None else time.time() - (time.monotonic() - start) + timeout
+            futures = [pool.submit(_check_until, setup, f, end) for f in files]
             for fut in futures:
                 r = fut.result()
                 results.append(r)

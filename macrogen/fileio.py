@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import IO, Any
 
 from macrogen.errors import InputError, SourceLocation
+from macrogen.processes import at_hard_stop
 
 __all__ = [
     "Named",
@@ -75,8 +76,8 @@ def refuse_overwriting(outputs: Iterable[Named], inputs: Iterable[Named]) -> Non
         for n, path, ident in ins:
             if path == resolved or (identity is not None and identity == ident):
                 raise InputError(
-                    f"the output ({out.role}) is the input {n.path} ({n.role}): refusing to "
-                    "overwrite an input; give another path",
+                    f"the output ({out.role}) is {n.role}, {n.path}: refusing to overwrite an "
+                    "input; give another path",
                     where,
                 )
         for other, path, ident in seen:
@@ -163,6 +164,7 @@ def atomic_output(path: str | os.PathLike[str], binary: bool = False) -> Iterato
                 fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=directory)
             except OSError as exc:
                 raise InputError(f"cannot write here: {exc.strerror}", _loc(p)) from None
+            _LIVE.add(tmp)
         with os.fdopen(fd, "wb" if binary else "w", encoding=None if binary else "utf-8") as h:
             yield h
         umask = os.umask(0)
@@ -173,6 +175,20 @@ def atomic_output(path: str | os.PathLike[str], binary: bool = False) -> Iterato
         if tmp is not None:
             Path(tmp).unlink(missing_ok=True)
         raise
+    finally:
+        _LIVE.discard(tmp or "")
+
+
+_LIVE: set[str] = set()  # temporary files being written, removed by a hard stop too
+
+
+def _remove_live() -> None:
+    for tmp in list(_LIVE):
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+
+
+at_hard_stop(_remove_live)
 
 
 _HELD = (signal.SIGINT, signal.SIGTERM)

@@ -30,7 +30,6 @@ from __future__ import annotations
 import os
 import tempfile
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -41,6 +40,7 @@ from macrogen.errors import InputError, MacrogenError, SourceLocation
 from macrogen.fileio import read_text
 from macrogen.model import NOT, Atom, Cmp, Lit, Rule, Statement, Sym, Var
 from macrogen.parse import read_domain_text
+from macrogen.processes import worker_pool
 from macrogen.spec import macro_directives
 from macrogen.timing import body_atoms
 
@@ -352,7 +352,8 @@ def sweep(
                 if progress is not None:
                     progress(r)
         else:
-            with ProcessPoolExecutor(max_workers=jobs) as pool:
+            # workers that die with this process and are killed, not awaited, on an interrupt
+            with worker_pool(jobs) as pool:
                 futures = [pool.submit(_run_mutant, base_files, m, *args) for m in chosen]
                 for fut in futures:
                     r = fut.result()

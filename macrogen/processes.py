@@ -3,6 +3,11 @@
 - :class:`Terminated` is SIGTERM raised as an exception, like Ctrl-C's KeyboardInterrupt (it
   is one), so that every clean-up written for an interrupt runs for ``kill`` and ``scancel``
   too; :func:`exit_status` gives 130 for Ctrl-C and 143 for SIGTERM, as a shell would.
+  Python runs a signal handler only between two bytecodes of the main thread, so a command
+  busy in one long clingo call would not stop until clingo returns: :func:`signals_interrupt`
+  also watches for signals from a thread of its own (``signal.set_wakeup_fd``), and when the
+  main thread has not begun to handle one within :data:`HARD_STOP_S`, it removes the files
+  being written (:func:`at_hard_stop`) and exits with the same status; children die with it.
 - :func:`die_with_parent` asks Linux to kill a child when its parent dies, even by SIGKILL
   (``prctl(PR_SET_PDEATHSIG)``); elsewhere it does nothing, and the parent's own clean-up is
   what stops its children.
@@ -38,8 +43,10 @@ from macrogen.errors import MacrogenError
 from macrogen.memory import peak_rss_kib
 
 __all__ = [
+    "HARD_STOP_S",
     "ChildOutcome",
     "Terminated",
+    "at_hard_stop",
     "die_with_parent",
     "exit_status",
     "run_in_child",
@@ -48,6 +55,7 @@ __all__ = [
 ]
 
 _PR_SET_PDEATHSIG = 1  # from <linux/prctl.h>
+HARD_STOP_S = 1.0  # after a signal, seconds the main thread has to begin its clean-up
 _TICK = 0.05  # seconds between looks at a child while waiting for it
 _MEMORY_SIGNS = ("bad_alloc", "MemoryError", "std::bad_alloc")
 
@@ -61,23 +69,88 @@ def exit_status(interrupt: KeyboardInterrupt) -> int:
     return 128 + signal.SIGTERM if isinstance(interrupt, Terminated) else 128 + signal.SIGINT
 
 
-def _raise_terminated(signum: int, frame: FrameType | None) -> None:
-    raise Terminated
+_handled = [0]  # signals whose Python handler has run (in the main thread)
+_hard_stops: list[Callable[[], None]] = []
+
+
+def at_hard_stop(action: Callable[[], None]) -> None:
+    """Run ``action`` (from the watching thread) before a hard stop exits the process."""
+    _hard_stops.append(action)
+
+
+def _on_signal(signum: int, frame: FrameType | None) -> None:
+    _handled[0] += 1
+    if signum == signal.SIGTERM:
+        raise Terminated
+    raise KeyboardInterrupt
+
+
+def _watch(read_fd: int, grace: float) -> None:
+    """The watching thread: for each SIGINT or SIGTERM written to the wakeup pipe, give the
+    main thread ``grace`` seconds to run its handler, else stop the process here."""
+    seen = 0
+    while True:
+        try:
+            data = os.read(read_fd, 64)
+        except OSError:
+            return
+        if not data:
+            return  # the pipe was closed: the block ended
+        for signum in data:
+            if signum not in (signal.SIGINT, signal.SIGTERM):
+                continue
+            seen += 1
+            end = time.monotonic() + grace
+            while _handled[0] < seen and time.monotonic() < end:
+                time.sleep(0.02)
+            if _handled[0] < seen:
+                _hard_stop(signum)
+
+
+def _hard_stop(signum: int) -> None:
+    for action in _hard_stops:
+        with contextlib.suppress(Exception):
+            action()
+    name = "terminated" if signum == signal.SIGTERM else "interrupted"
+    with contextlib.suppress(OSError):
+        os.write(2, f"macrogen: {name} (stopped while busy in clingo)\n".encode())
+    os._exit(128 + signum)
 
 
 @contextlib.contextmanager
-def signals_interrupt() -> Iterator[None]:
-    """Within the block, SIGTERM raises :class:`Terminated` (SIGINT raises KeyboardInterrupt,
-    as Python always does). Outside the main thread, where no handler can be set, it does
-    nothing."""
+def signals_interrupt(grace: float = HARD_STOP_S) -> Iterator[None]:
+    """Within the block, SIGTERM raises :class:`Terminated` and SIGINT KeyboardInterrupt, and a
+    signal that the main thread cannot handle within ``grace`` seconds (it is inside a long
+    C call) stops the process from a watching thread. Outside the main thread, where no
+    handler can be set, it does nothing."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.signal(signal.SIGTERM, _raise_terminated)
+    read_fd, write_fd = os.pipe()
+    os.set_blocking(write_fd, False)
+    previous_fd = signal.set_wakeup_fd(write_fd, warn_on_full_buffer=False)
+    previous = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    watcher = threading.Thread(
+        target=_watch, args=(read_fd, grace), name="macrogen-signals", daemon=True
+    )
+    watcher.start()
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, signal.SIG_DFL if handler is None else handler)
+        signal.set_wakeup_fd(previous_fd)
+        os.close(write_fd)  # the watcher reads the end of the pipe and returns
+        watcher.join(5.0)
+        os.close(read_fd)
+
+
+def _child_signals() -> None:
+    """In a child: no wakeup pipe of the parent's, Ctrl-C left to the parent, SIGTERM fatal."""
+    with contextlib.suppress(ValueError):
+        signal.set_wakeup_fd(-1)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -116,8 +189,7 @@ def _worker_start(parent: int) -> None:
     die_with_parent(parent)
     # The parent handles Ctrl-C and SIGTERM and kills its workers; a worker that caught the
     # terminal's SIGINT itself would only print a traceback.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _child_signals()
 
 
 @contextlib.contextmanager
@@ -181,8 +253,7 @@ def _child_main(
     code = 0
     try:
         die_with_parent(parent)
-        signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent stops the child
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        _child_signals()  # the parent stops the child
         if memory_mb is not None:
             limit = memory_mb * 1024 * 1024
             _soft, hard = resource.getrlimit(resource.RLIMIT_AS)

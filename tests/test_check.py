@@ -329,7 +329,10 @@ def test_instance_directories_are_searched() -> None:
 
 
 def _cli(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    status = main(["check", *argv])
+    try:
+        status = main(["check", *argv])
+    except SystemExit as stop:  # a usage error (argparse)
+        status = int(stop.code or 0)
     out, err = capsys.readouterr()
     return status, out, err
 
@@ -391,6 +394,8 @@ def test_cli_bad_input_is_one_line_with_status_2(
         "macro linkToCentralTake(L,J,G,L2,G2) = move_link(L,J,G) ; "
         "take_links_to_move(L,L2,J,G,G2).\n"
     )
+    empty_spec = tmp_path / "empty.macros"
+    empty_spec.write_text("% no macro here\n")
     cases = [
         ([SAES, str(tmp_path / "missing.lp"), "--instances", SMALL[0]], "no such encoding"),
         ([SAES, MAES, "--instances", str(tmp_path / "missing.lp")], "no such instance file"),
@@ -399,21 +404,31 @@ def test_cli_bad_input_is_one_line_with_status_2(
             "the macro 'foo' of the spec is not an action of the macro encoding",
         ),
         (
+            # what compose says of the spec, at its place
             [SAES, MAES, "--instances", SMALL[0], "--spec", str(unknown_step)],
-            "the step 'move_link' of macro 'linkToCentralTake' is not an action of the base",
+            f"{unknown_step}:1:40: unknown action 'move_link'",
         ),
+        (
+            [SAES, MAES, "--instances", SMALL[0], "--spec", str(empty_spec)],
+            f"{empty_spec}: the specification defines no macro",
+        ),
+        ([SAES, str(tmp_path), "--instances", SMALL[0]], "expected a file (the macro encoding)"),
         ([SAES, GRASP, "--instances", SMALL[0]], "no %@macro directive or --spec"),
         (
             [SAES, str(ROOT / "encodings/generated/maes.incremental.lp"), "--instances", SMALL[0]],
             "check reads one-shot encodings",
         ),
-        ([SAES, MAES, "--instances", SMALL[0], "--depth", "-1"], "--depth must not be negative"),
+        ([SAES, MAES, "--instances", SMALL[0], "--depth", "-1"], "--depth: expected an integer"),
+        ([SAES, MAES, "--instances", SMALL[0], "--timeout", "nan"], "--timeout: expected a pos"),
     ]
     for argv, message in cases:
         status, out, err = _cli(capsys, *argv)
         assert status == 2, argv
         assert out == ""
         assert err.count("\n") == 1 and message in err, err
+        if "--depth" not in argv and "--timeout" not in argv:  # not a usage error
+            status, out, _ = _cli(capsys, *argv, "--json")
+            assert status == 2 and json.loads(out)["status"] == "error"
 
 
 def test_cli_time_out_is_status_3(capsys: pytest.CaptureFixture[str]) -> None:

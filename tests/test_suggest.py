@@ -418,8 +418,14 @@ def test_bad_arguments(capsys, tmp_path: Path) -> None:
     assert code == 2 and "no plan files (*.json, *.jsonl) in this directory" in err
     code, _, err = cli(capsys, SAES, "--instances", str(tmp_path))
     assert code == 2 and "no instance files (*.lp, *.asp) in this directory" in err
-    code, _, err = cli(capsys, SAES, "--plans", str(PLANS), "--max-length", "1")
-    assert code == 2 and err.strip() == "macrogen suggest: --max-length must be at least 2, not 1"
+    with pytest.raises(SystemExit) as exit_:
+        main(["suggest", SAES, "--plans", str(PLANS), "--max-length", "1"])
+    assert exit_.value.code == 2
+    assert "--max-length: expected an integer from 2 to 16" in capsys.readouterr().err
+    binary = tmp_path / "binary.lp"
+    binary.write_bytes(bytes(range(256)) * 8)
+    code, _, err = cli(capsys, SAES, "--ground-on", str(binary))
+    assert code == 2 and err.startswith(f"{binary}: not a text file")
     code, _, err = cli(capsys, SAES, "--plans", str(PLANS), "--ground-on", "no.lp")
     assert code == 2 and "no.lp: no such instance file (--ground-on)" in err
     code, _, err = cli(capsys, str(tmp_path / "none.lp"))

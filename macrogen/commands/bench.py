@@ -184,7 +184,9 @@ def _run_local(args: argparse.Namespace) -> int:
     settings = _settings(args)
     encodings = parse_encodings(args.encodings)
     instances = discover_instances(args.instances)
-    refuse_overwriting(store_files("--db", args.db), _inputs(encodings, instances))
+    refuse_overwriting(
+        store_files("the results store (--db)", args.db), _inputs(encodings, instances)
+    )
     planner = _planner(args)
     retry = _retry(args.retry)
     kept: list[Record] = []
@@ -227,7 +229,9 @@ def _emit(args: argparse.Namespace) -> int:
     instances = discover_instances(args.instances)
     job = Path(args.emit_slurm)
     written = [Named.of("--emit-slurm", job / name) for name in (TASKS_FILE, SCRIPT_FILE)]
-    refuse_overwriting(written, [*_inputs(encodings, instances), *store_files("--db", args.db)])
+    refuse_overwriting(
+        written, [*_inputs(encodings, instances), *store_files("the results store (--db)", args.db)]
+    )
     tasks = make_tasks(encodings, instances, settings)
     stored: dict[RunKey, str] = {}
     if Path(args.db).exists():
@@ -245,7 +249,7 @@ def _collect(args: argparse.Namespace) -> int:
     job = Path(args.collect)
     results = files_under("a result of --collect", [job / RESULTS_DIR], (".json",))
     read = [Named.of("the tasks of --collect", job / TASKS_FILE), *results]
-    refuse_overwriting(store_files("--db", args.db), read)
+    refuse_overwriting(store_files("the results store (--db)", args.db), read)
     with Store.create_or_open(args.db) as store:
         summary = collect(args.collect, store)
     print(f"{summary.added} rows added, {summary.present} already stored -> {args.db}")

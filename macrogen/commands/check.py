@@ -13,14 +13,26 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from macrogen.check import Counterexample, EquivalenceReport, InstanceResult, check
-from macrogen.errors import InputError
+from macrogen.check import (
+    Counterexample,
+    EquivalenceReport,
+    InstanceResult,
+    check,
+    instance_paths,
+)
+from macrogen.commands._limits import refuse_huge_horizon, refuse_wrapped_integers
+from macrogen.commands._options import MAX_HORIZON, integer, seconds
+from macrogen.errors import InputError, MacrogenError, SourceLocation
 from macrogen.mutants import OPERATORS, MutantResult, SweepResult, sweep
+from macrogen.pipeline import compile_macros
+from macrogen.plan import load_program
 
 __all__ = ["register", "render", "render_sweep", "run"]
 
+_COUNT = integer(0, 10**9)
 
-def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "check",
         help="check a macro encoding against its base encoding on instances",
@@ -47,43 +59,45 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "is the macro action's, its head gives the argument order); default: the macro "
         "encoding's %%@macro directives",
     )
-    p.add_argument("--depth", type=int, default=2, metavar="K", help="walk depth (default 2)")
+    p.add_argument(
+        "--depth", type=integer(0, 1000), default=2, metavar="K", help="walk depth (default 2)"
+    )
     p.add_argument(
         "--states",
-        type=int,
+        type=_COUNT,
         default=300,
         metavar="N",
         help="at most N states from the walk per instance (default 300)",
     )
     p.add_argument(
         "--perturb",
-        type=int,
+        type=_COUNT,
         default=0,
         metavar="M",
         help="also M states one fluent atom away from the explored ones, per instance (default 0)",
     )
     p.add_argument(
         "--plans",
-        type=int,
+        type=_COUNT,
         default=10,
         metavar="P",
         help="validate up to P optimal plans of the macro encoding per instance (default 10)",
     )
     p.add_argument(
         "--max-horizon",
-        type=int,
+        type=integer(0, MAX_HORIZON, "the longest horizon the planner tries"),
         default=None,
         metavar="H",
         help="the plan level's bound (default: the instance's horizon constant, else 16)",
     )
     p.add_argument("--no-plan-level", action="store_true", help="transitions only")
     p.add_argument(
-        "--timeout", type=float, default=None, metavar="S", help="seconds for the whole check"
+        "--timeout", type=seconds, default=None, metavar="S", help="seconds for the whole check"
     )
-    p.add_argument("--jobs", type=int, default=1, metavar="J", help="worker processes")
+    p.add_argument("--jobs", type=integer(1, 1024), default=1, metavar="J", help="worker processes")
     p.add_argument(
         "--max-counterexamples",
-        type=int,
+        type=integer(1, 10**6),
         default=3,
         metavar="C",
         help="counterexamples explained per macro and kind (all are counted; default 3)",
@@ -128,8 +142,39 @@ def _options(args: argparse.Namespace) -> dict[str, Any]:
     }
 
 
+def _encoding(path: str, what: str) -> None:
+    p = Path(path)
+    if p.is_dir():
+        raise InputError(f"expected a file ({what}), found a directory", SourceLocation(path))
+    if not p.exists():
+        raise InputError(f"no such encoding file ({what})", SourceLocation(path))
+
+
+def _refuse_misread(args: argparse.Namespace) -> None:
+    """Before the check: inputs that are not files, numbers clingo would wrap, a horizon
+    constant that would ground without end, and a --spec that compose would refuse."""
+    _encoding(args.base, "the base encoding")
+    _encoding(args.macro, "the macro encoding")
+    instances = instance_paths(args.instances)
+    refuse_wrapped_integers([args.base, args.macro, *instances])
+    try:
+        horizon = load_program([args.base], [instances[0]]).tm.horizon
+    except MacrogenError:
+        horizon = None  # the check reads them itself and says what is wrong
+    if horizon is not None:
+        refuse_huge_horizon(instances, [horizon])
+    if args.spec is not None:
+        if Path(args.spec).is_dir():
+            raise InputError(
+                "expected a file (--spec), found a directory", SourceLocation(args.spec)
+            )
+        # the spec's macros must compose over the base: say what compose says, at its place
+        compile_macros(args.base, args.spec)
+
+
 def run(args: argparse.Namespace) -> int:
     options = _options(args)
+    _refuse_misread(args)
     if args.mutants:
         operators = [op.strip() for op in args.operators.split(",") if op.strip()]
         result = sweep(

@@ -5,12 +5,13 @@ from __future__ import annotations
 import argparse
 import sys
 
+from macrogen.commands._limits import refuse_wrapped_integers
 from macrogen.describe import action_text
-from macrogen.fileio import write_atomic
+from macrogen.fileio import Named, refuse_duplicates, refuse_overwriting, write_atomic
 from macrogen.pipeline import compile_macros
 
 
-def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "compose",
         help="compose macros and write the macro encoding",
@@ -29,6 +30,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
+    inputs = [Named.of("the base encoding", b) for b in args.base]
+    inputs.append(Named.of("the macro specification", args.spec))
+    refuse_duplicates(inputs)
+    refuse_overwriting([Named.of("--out", args.out)], inputs)
+    refuse_wrapped_integers(args.base)
     compiled = compile_macros(args.base, args.spec)
     text = compiled.text(only_macros=args.only_macros, incremental=args.incremental, name=args.out)
     write_atomic(args.out, text)

@@ -12,19 +12,26 @@ import sys
 import time
 from pathlib import Path
 
+from macrogen.commands._options import integer, seconds
+from macrogen.commands.generate import angle_count
+from macrogen.commands.plan import Memout, plan_bounded
 from macrogen.domains import articulated
-from macrogen.errors import InputError
-from macrogen.fileio import write_atomic
+from macrogen.errors import InputError, SourceLocation
+from macrogen.fileio import Named, refuse_overwriting, write_atomic
 from macrogen.pipeline import compile_macros
-from macrogen.plan import Plan, plan
+from macrogen.plan import Plan
 
 BASE = "encodings/base/saes.lp"
 SYMMETRY = "encodings/base/saes_symmetry.lp"
 BOUND = "encodings/base/saes_bound.lp"
 MACROS = "encodings/macros/paper.macros"
+GENERATED = "encodings/generated"
+# The demo plans its instance optimally, twice; past this it would not finish (larger
+# instances: `macrogen generate`, then `macrogen plan --timeout S --memory-limit MB`).
+MAX_LINKS = 1000
 
 
-def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "demo",
         help="the pipeline on the shipped encodings and a generated instance",
@@ -33,10 +40,14 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     )
     p.add_argument("--root", default=".", help="the checkout (default: the current directory)")
     p.add_argument("--out", default="demo-out", help="where to write (default: demo-out)")
-    p.add_argument("--links", type=int, default=6)
-    p.add_argument("--angles", type=int, default=4)
+    p.add_argument(
+        "--links",
+        type=integer(2, MAX_LINKS, "a chain has at least 2; the demo plans it optimally"),
+        default=6,
+    )
+    p.add_argument("--angles", type=angle_count, default=4, help="a divisor of 360, at least 2")
     p.add_argument("--seed", type=int, default=3)
-    p.add_argument("--timeout", type=float, default=120.0, help="per plan, seconds")
+    p.add_argument("--timeout", type=seconds, default=120.0, help="per plan, seconds")
     p.set_defaults(run=run)
 
 
@@ -49,13 +60,48 @@ def _say(text: str = "") -> None:
     sys.stdout.flush()
 
 
+def _committed(root: Path) -> list[Named]:
+    """What the demo must never write over: its inputs and the committed generated files."""
+    files = [Named("an input of the demo", root / rel) for rel in (BASE, SYMMETRY, BOUND, MACROS)]
+    generated = root / GENERATED
+    if generated.is_dir():
+        files += [Named("a committed generated file", f) for f in sorted(generated.iterdir())]
+    return files
+
+
+def _plan(files: list[str], instance: Path, timeout: float, constants: dict[str, str]) -> Plan:
+    result = plan_bounded(
+        files,
+        [str(instance)],
+        timeout=timeout,
+        mode="incremental",
+        start_horizon="auto",
+        constants=constants,
+    )
+    if isinstance(result, Memout):  # only under a memory limit, which the demo does not set
+        raise InputError(result.message)
+    return result
+
+
 def run(args: argparse.Namespace) -> int:
     root = Path(args.root)
     for rel in (BASE, SYMMETRY, BOUND, MACROS):
         if not (root / rel).is_file():
             raise InputError(f"{root / rel}: not found (run the demo from the checkout)")
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    if out.exists() and not out.is_dir():
+        raise InputError(
+            "--out is a file: the demo writes a directory (maes.lp, instance.lp)",
+            SourceLocation(str(out)),
+        )
+    outputs = [Named("--out", out / "maes.lp"), Named("--out", out / "instance.lp")]
+    refuse_overwriting(outputs, _committed(root))
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(
+            f"cannot create the directory: {exc.strerror}", SourceLocation(str(out))
+        ) from None
     base = [str(root / BASE), str(root / SYMMETRY)]
 
     _say(f"1. Parse {BASE} (with the symmetry breaking of {SYMMETRY})")
@@ -88,6 +134,7 @@ def run(args: argparse.Namespace) -> int:
     ((rel, inst),) = articulated.generate("extended", [args.links], [args.angles], 1, args.seed)
     instance = out / "instance.lp"
     write_atomic(instance, articulated.write_instance(inst))
+    assert isinstance(inst, articulated.ExtendedInstance)
     optimum = articulated.extended_optimum(inst)
     _say(
         f"\n4. Generate an object of {args.links} links at {args.angles} angles: {instance} "
@@ -105,21 +152,14 @@ def run(args: argparse.Namespace) -> int:
     results: list[tuple[str, Plan, float]] = []
     for name, files, constants in runs:
         t0 = time.monotonic()
-        result = plan(
-            files,
-            [str(instance)],
-            mode="incremental",
-            start_horizon="auto",
-            timeout=args.timeout,
-            constants=constants,
-        )
+        result = _plan(files, instance, args.timeout, constants)
         results.append((name, result, time.monotonic() - t0))
     _say(f"   {'':6}{'status':>9}{'steps':>7}{'simple steps':>14}{'time':>9}{'optimal':>9}")
-    for name, result, seconds in results:
+    for name, result, took in results:
         simple = len(result.expanded) if result.solved else "-"
         steps = result.length if result.solved else "-"
         _say(
-            f"   {name:6}{result.status:>9}{steps!s:>7}{simple!s:>14}{seconds:>8.2f}s"
+            f"   {name:6}{result.status:>9}{steps!s:>7}{simple!s:>14}{took:>8.2f}s"
             f"{'yes' if result.optimal else 'no':>9}"
         )
 

@@ -12,12 +12,17 @@ from typing import Any
 
 from macrogen.domains.articulated import generate, write_instance
 from macrogen.errors import InputError, SourceLocation
-from macrogen.fileio import write_atomic
+from macrogen.fileio import Named, refuse_overwriting, write_atomic
 
-__all__ = ["register", "run"]
+__all__ = ["angle_count", "register", "run"]
 
 DEFAULT_LINKS = "4,5,6,7,8,10,11,12"
 DEFAULT_ANGLES = "4,6,8,12"
+# Bounds that no benchmark needs to pass and that keep a typo from filling the disk: a link
+# is about 80 bytes of instance text.
+MAX_LINKS = 100_000
+MAX_PER_CLASS = 10_000
+MAX_TOTAL_LINKS = 2_000_000  # over all instances written by one command
 
 
 def register(subparsers: Any) -> None:
@@ -51,15 +56,25 @@ def register(subparsers: Any) -> None:
         metavar="K",
         help="instances per class (links, angles) (default 10)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="the random seed (default 0)")
+    parser.add_argument("--seed", type=_seed, default=0, help="the random seed (default 0)")
     parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="where to write")
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Generate and write the instances; print one line saying how many and where."""
-    instances = generate(args.model, args.links, args.angles, args.per_class, args.seed)
     out: Path = args.out
+    if out.exists() and not out.is_dir():
+        raise InputError("--out is a file: instances are written into a directory", _at(out))
+    total = sum(args.links) * len(args.angles) * args.per_class
+    if total > MAX_TOTAL_LINKS:
+        raise InputError(
+            f"{total} links in all ({len(args.links) * len(args.angles)} classes of "
+            f"{args.per_class}): more than {MAX_TOTAL_LINKS}; generate fewer or smaller "
+            "instances at a time"
+        )
+    instances = generate(args.model, args.links, args.angles, args.per_class, args.seed)
+    refuse_overwriting([Named("--out", out / rel) for rel, _ in instances], [])
     for relative, inst in instances:
         path = out / relative
         try:
@@ -79,6 +94,10 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _at(p: Path) -> SourceLocation:
+    return SourceLocation(str(p))
+
+
 def _int_list(text: str) -> list[int]:
     try:
         values = [int(part) for part in text.split(",") if part.strip()]
@@ -96,7 +115,17 @@ def _link_counts(text: str) -> list[int]:
     for count in values:
         if count < 2:
             raise argparse.ArgumentTypeError(f"a chain needs at least 2 links, not {count}")
+        if count > MAX_LINKS:
+            raise argparse.ArgumentTypeError(f"at most {MAX_LINKS} links, not {count}")
     return values
+
+
+def angle_count(text: str) -> int:
+    """A number of angles: at least 2 and a divisor of 360."""
+    values = _angle_counts(text)
+    if len(values) != 1:
+        raise argparse.ArgumentTypeError(f"expected one number of angles, not {text!r}")
+    return values[0]
 
 
 def _angle_counts(text: str) -> list[int]:
@@ -116,4 +145,13 @@ def _positive(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected an integer, not {text!r}") from None
     if value < 1:
         raise argparse.ArgumentTypeError(f"expected at least 1, not {value}")
+    if value > MAX_PER_CLASS:
+        raise argparse.ArgumentTypeError(f"at most {MAX_PER_CLASS} per class, not {value}")
     return value
+
+
+def _seed(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, not {text!r}") from None

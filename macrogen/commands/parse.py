@@ -6,13 +6,14 @@ import argparse
 import json
 import sys
 
+from macrogen.commands._limits import refuse_wrapped_integers
 from macrogen.describe import domain_json, domain_text
-from macrogen.fileio import write_atomic
+from macrogen.fileio import Named, refuse_duplicates, refuse_overwriting, write_atomic
 from macrogen.graph import dependency_graph, to_dot
 from macrogen.parse import load_domain
 
 
-def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "parse",
         help="read an encoding into action schemas",
@@ -31,6 +32,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
+    inputs = [Named.of("an encoding", f) for f in args.encoding]
+    refuse_duplicates(inputs)
+    if args.dot:
+        refuse_overwriting([Named.of("--dot", args.dot)], inputs)
+    refuse_wrapped_integers(args.encoding)
     domain = load_domain(args.encoding)
     graph = dependency_graph(domain) if (args.graph or args.dot) else None
     if args.dot and graph is not None:

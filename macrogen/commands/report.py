@@ -9,8 +9,9 @@ import argparse
 import sys
 
 from macrogen.bench.store import Store
+from macrogen.commands._options import seconds
 from macrogen.errors import InputError
-from macrogen.fileio import write_atomic
+from macrogen.fileio import Named, refuse_overwriting, store_files, write_atomic
 from macrogen.report import (
     FORMATS,
     cactus_figure,
@@ -51,13 +52,19 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help="these encodings, in this order (default: all, in the order first benchmarked)",
     )
     parser.add_argument("--mode", help="only runs of this planning mode")
-    parser.add_argument("--timeout", type=float, metavar="S", help="only runs with this timeout")
+    parser.add_argument("--timeout", type=seconds, metavar="S", help="only runs with this timeout")
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     if args.format not in FORMATS:
         raise InputError(f"unknown format {args.format!r} (expected one of {', '.join(FORMATS)})")
+    outputs = [
+        Named.of(option, path)
+        for option, path in (("--output", args.output), ("--plot", args.plot))
+        if path
+    ]
+    refuse_overwriting(outputs, store_files("the results store (--db)", args.db))
     wanted = [n.strip() for n in args.encodings.split(",") if n.strip()] if args.encodings else None
     with Store.open_existing(args.db) as store:
         records, order = store.records(), store.encoding_order()

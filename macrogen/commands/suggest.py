@@ -11,14 +11,18 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
 
-from macrogen.errors import InputError
-from macrogen.fileio import write_atomic
+from macrogen.asp import parse_program
+from macrogen.commands._limits import refuse_wrapped_integers
+from macrogen.commands._options import MAX_HORIZON, integer, seconds
+from macrogen.errors import InputError, SourceLocation
+from macrogen.fileio import Named, files_under, refuse_duplicates, refuse_overwriting, write_atomic
 from macrogen.parse import load_domain
 from macrogen.plan import MODES
 from macrogen.spec import read_spec
 from macrogen.suggest import (
+    INSTANCE_SUFFIXES,
+    PLAN_SUFFIXES,
     RANKINGS,
     PlanTrace,
     Suggestions,
@@ -34,7 +38,7 @@ from macrogen.suggest import (
 __all__ = ["register", "run"]
 
 
-def register(sub: Any) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``suggest`` sub-command to ``sub``."""
     p = sub.add_parser(
         "suggest",
@@ -69,7 +73,7 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--timeout",
-        type=float,
+        type=seconds,
         default=60.0,
         metavar="S",
         help="seconds per instance when solving (default 60)",
@@ -88,26 +92,28 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--max-length",
-        type=int,
+        type=integer(2, 16, "steps of one macro"),
         default=3,
         metavar="K",
         help="longest macro, in steps (default 3; at least 2)",
     )
     p.add_argument(
         "--max-arity",
-        type=int,
+        type=integer(0, 10_000),
         default=None,
         metavar="A",
         help="leave out macros with more than A parameters after composition",
     )
     p.add_argument(
         "--min-count",
-        type=int,
+        type=integer(1, 10**9),
         default=2,
         metavar="N",
         help="leave out sequences occurring fewer than N times in the plans (default 2)",
     )
-    p.add_argument("--top", type=int, default=10, metavar="N", help="suggestions shown (10)")
+    p.add_argument(
+        "--top", type=integer(1, 10_000), default=10, metavar="N", help="suggestions shown (10)"
+    )
     p.add_argument(
         "--rank",
         choices=RANKINGS,
@@ -146,20 +152,61 @@ def _start(text: str) -> int | str:
         raise InputError(f"--start-horizon takes a number or 'auto', not '{text}'") from None
     if value < 0:
         raise InputError("--start-horizon must not be negative")
+    if value > MAX_HORIZON:
+        raise InputError(f"--start-horizon must be at most {MAX_HORIZON}, not {value}")
     return value
 
 
+def _saved(args: argparse.Namespace) -> list[Named]:
+    """The plan files that --save-plans will write (named as :func:`solve_plans` names them:
+    like the instance, relative to the directory it was found in)."""
+    if not args.save_plans or not args.instances:
+        return []
+    roots = [Path(p) for p in args.instances]
+    out = []
+    for inst in instance_files(args.instances):
+        root = next((r for r in roots if r.is_dir() and inst.is_relative_to(r)), None)
+        rel = inst.relative_to(root) if root is not None else Path(inst.name)
+        out.append(Named("--save-plans", Path(args.save_plans) / rel.with_suffix(".json")))
+    return out
+
+
+def _refuse_aliases(args: argparse.Namespace) -> None:
+    """Before any work: no input twice, no output over an input."""
+    encodings = [Named.of("the encoding", args.encoding)]
+    encodings += [Named.of("--add", f) for f in args.add]
+    refuse_duplicates(encodings)
+    inputs = [*encodings]
+    inputs += files_under("a plan file (--plans)", args.plans or [], PLAN_SUFFIXES)
+    inputs += files_under("an instance (--instances)", args.instances or [], INSTANCE_SUFFIXES)
+    for option, value in (("--ground-on", args.ground_on), ("--evaluate", args.evaluate)):
+        if value:
+            inputs.append(Named.of(option, value))
+    outputs = [Named.of("--out", args.out)] if args.out else []
+    refuse_overwriting([*outputs, *_saved(args)], inputs)
+
+
+def _ground_on(path: str) -> str:
+    """The instance of --ground-on, refused here if clingo could not read it."""
+    if not Path(path).is_file():
+        what = (
+            "a directory, not an instance file" if Path(path).is_dir() else "no such instance file"
+        )
+        raise InputError(f"{what} (--ground-on)", SourceLocation(path))
+    parse_program([path])  # unreadable, not text, not ASCII or not ASP: one located line
+    refuse_wrapped_integers([path])
+    return path
+
+
 def run(args: argparse.Namespace) -> int:
-    if args.max_length < 2:
-        raise InputError(f"--max-length must be at least 2, not {args.max_length}")
-    if args.timeout is not None and args.timeout <= 0:
-        raise InputError(f"--timeout must be positive, not {args.timeout:g}")
     if args.evaluate is not None and not (args.plans or args.instances):
         raise InputError("--evaluate scores macros on plans: give --plans or --instances")
+    _refuse_aliases(args)
+    refuse_wrapped_integers([args.encoding, *args.add])
     domain = load_domain([args.encoding])
     ground_on: str | None = args.ground_on
-    if ground_on is not None and not Path(ground_on).is_file():
-        raise InputError(f"{ground_on}: no such instance file (--ground-on)")
+    if ground_on is not None:
+        ground_on = _ground_on(ground_on)
     plans: list[PlanTrace] | None = None
     notes: list[str] = []
     source = ""
@@ -171,7 +218,7 @@ def run(args: argparse.Namespace) -> int:
     elif args.instances:
         files = instance_files(args.instances)
         if ground_on is None:
-            ground_on = str(max(files, key=lambda f: f.stat().st_size))
+            ground_on = _ground_on(str(max(files, key=lambda f: f.stat().st_size)))
 
         def progress(instance: str, status: str) -> None:
             if args.verbose:
@@ -193,6 +240,7 @@ def run(args: argparse.Namespace) -> int:
                 "plans to learn from"
             )
     if args.evaluate is not None:
+        assert plans is not None  # --evaluate needs --plans or --instances, checked above
         result = evaluate(domain, plans, read_spec(args.evaluate), ground_on=ground_on)
     else:
         result = suggest(
