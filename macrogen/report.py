@@ -398,12 +398,13 @@ def _latex(summary: Summary) -> str:
         first = table.label.capitalize()
         header = " & ".join([first, "Instances", *(_tex(e) for e in summary.encodings)])
         label = table.angles if table.angles is not None else "families"
+        first_column = "r" if table.angles is not None else "l"
         out += [
             "\\begin{table}[ht]",
             "  \\centering",
             f"  \\caption{{{_tex(table.title)}, {table.heading}}}",
             f"  \\label{{tab:{table.metric}-{label}}}",
-            f"  \\begin{{tabular}}{{rr{'r' * len(summary.encodings)}}}",
+            f"  \\begin{{tabular}}{{{first_column}r{'r' * len(summary.encodings)}}}",
             "    \\toprule",
             f"    {header} \\\\",
             "    \\midrule",

@@ -99,6 +99,9 @@ FAKE_PLANNER = textwrap.dedent(
             answer("solved", 0, int(rest[0]))
         elif op == "noplan":
             answer("no_plan", 1)
+        elif op == "nap":
+            time.sleep(float(rest[0]))
+            answer("solved", 0, int(rest[1]))
         elif op == "selftimeout":
             answer("timeout", 3)
         elif op == "late":
@@ -690,6 +693,184 @@ def test_an_interrupt_stops_children_keeps_results_and_resumes(
     assert done.returncode == 0 and "2 pairs, 1 already stored, 1 run: 1 solved" in done.stdout
     assert stored() == 2
     assert sorted(Path(c[1]).name for c in calls(tmp_path)) == ["a.lp", "b.lp", "b.lp"]
+
+
+# ---------------------------------------------------------------------------------------------
+# several processes on one store, claims, the schema
+
+
+def test_two_benchmarks_on_one_store_run_every_pair_once(tmp_path: Path, fake: list[str]) -> None:
+    spec = {
+        f"{f}/i{k}.lp": f"%fake nap 0.1 {k + 1}\n" for f in ("2_4", "3_4", "lift") for k in range(3)
+    }
+    specs, root = bench_setup(tmp_path, spec)
+    db = tmp_path / "shared.sqlite"  # new: both processes create it at once
+    command = [sys.executable, "-m", "macrogen", "bench", "--encodings", specs[0]]
+    command += ["--instances", str(root), "--db", str(db), "--no-progress", "--timeout", "30"]
+    command += ["--planner", shlex.join(fake)]
+    benches = [
+        subprocess.Popen(
+            command, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        )
+        for _ in range(2)
+    ]
+    outs = [b.communicate(timeout=120) for b in benches]
+    assert [b.returncode for b in benches] == [0, 0], outs
+    with Store.open_existing(db) as store:
+        rows = [(r.encoding, r.instance) for r in store.records()]
+        assert store.claims() == {}  # released on exit
+    pairs = {(e, name) for e in ("std", "maes") for name in spec}
+    assert sorted(rows) == sorted(pairs)  # every pair, each once
+    planned = [
+        (Path(c[0]).stem, f"{Path(c[1]).parent.name}/{Path(c[1]).name}") for c in calls(tmp_path)
+    ]
+    assert sorted(planned) == sorted(pairs)  # and each planned once
+    ran = [int(out.split(" run: ")[0].rsplit(", ", 1)[1]) for out, _ in outs]
+    assert sum(ran) == 18
+
+
+def test_claims_are_exclusive_released_and_taken_over_when_stale(tmp_path: Path) -> None:
+    db = tmp_path / "r.sqlite"
+    key = ("std", "h", "2_4/a.lp", "i", "restart", 5.0, "[]")
+    with Store.create_or_open(db) as first, Store.create_or_open(db) as second:
+        assert first.claim(key, stale_after=60)
+        assert first.claim(key, stale_after=60)  # its own claim again
+        assert not second.claim(key, stale_after=60)  # a live process holds it
+        (claim,) = second.claims().values()
+        assert claim.claimed_by == f"{os.getpid()}@{claim.host}" and claim.claimed_at
+        assert first.release_claims() == 1 and second.claim(key, stale_after=60)
+        # a claim of a process that is gone (this host) is taken over at once
+        gone = subprocess.Popen([sys.executable, "-c", "pass"])
+        gone.wait()
+        sql = sqlite3.connect(db)
+        with sql:
+            sql.execute("UPDATE claims SET pid = ?", (gone.pid,))
+        assert first.claim(key, stale_after=60)
+        # one of another host is honoured until it is older than the grace period
+        with sql:
+            sql.execute("UPDATE claims SET host = 'elsewhere', token = 'x', pid = 1")
+        assert not second.claim(key, stale_after=60)
+        with sql:
+            sql.execute("UPDATE claims SET stale_at = ?", (time.time() - 1,))
+        assert second.claim(key, stale_after=60)
+        sql.close()
+
+
+def test_a_killed_benchmark_takes_its_planner_and_a_resumed_one_takes_its_claim(
+    tmp_path: Path, fake: list[str]
+) -> None:
+    flag, pidfile = tmp_path / "go.flag", tmp_path / "hang.pid"
+    specs, root = bench_setup(tmp_path, {"2_4/a.lp": f"%fake hang_unless {flag} {pidfile}\n"})
+    db = tmp_path / "r.sqlite"
+    command = [sys.executable, "-m", "macrogen", "bench", "--encodings", specs[0].split(",")[0]]
+    command += ["--instances", str(root), "--db", str(db), "--timeout", "60", "--no-progress"]
+    command += ["--planner", shlex.join(fake)]
+    bench = subprocess.Popen(
+        command, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    try:
+        assert eventually(pidfile.exists)
+        bench.kill()  # kill -9: no clean-up at all
+        bench.wait(timeout=20)
+    finally:
+        if bench.poll() is None:
+            bench.kill()
+    assert eventually(lambda: not alive(int(pidfile.read_text())), 5.0)  # PR_SET_PDEATHSIG
+    with Store.open_existing(db) as store:
+        assert len(store.claims()) == 1 and not store.records()  # the claim of a dead process
+    flag.write_text("go")
+    done = subprocess.run(command, cwd=REPO, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and "1 pairs, 0 already stored, 1 run: 1 solved" in done.stdout
+
+
+def test_a_new_store_is_created_by_many_at_once(tmp_path: Path) -> None:
+    for round_ in range(8):
+        path = tmp_path / f"new{round_}.sqlite"
+        failures: list[BaseException] = []
+
+        def open_it(target: Path = path, failures: list[BaseException] = failures) -> None:
+            try:
+                with Store.create_or_open(target) as store:
+                    store.register_encodings(["a"])
+            except BaseException as exc:  # collected for the assertion below
+                failures.append(exc)
+
+        threads = [threading.Thread(target=open_it) for _ in range(6)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        assert not failures
+        with Store.open_existing(path) as store:
+            assert store.version == 2 and store.encoding_order() == ["a"]
+
+
+V1_SCHEMA = """
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE encoding_order (name TEXT PRIMARY KEY, position INTEGER NOT NULL);
+CREATE TABLE runs (id INTEGER PRIMARY KEY, {columns},
+    UNIQUE (encoding, encoding_hash, instance, instance_hash, mode, timeout_s, planner_args));
+INSERT INTO meta VALUES ('application', 'macrogen-bench'), ('schema_version', '1'),
+    ('created', '2024-01-01T00:00:00+00:00');
+"""
+
+
+def test_a_version_1_store_is_read_and_migrated(tmp_path: Path, fake: list[str]) -> None:
+    task = one_task(tmp_path, "%fake solve 2\n")
+    result = run_task(task, fake)
+    assert result is not None
+    record = record_for(task, result, current_environment())
+    old = {k: v for k, v in record.to_json().items() if k != "family"}
+    db = tmp_path / "v1.sqlite"
+    sql = sqlite3.connect(db)
+    sql.executescript(V1_SCHEMA.format(columns=", ".join(old)))
+    with sql:
+        sql.execute(
+            f"INSERT INTO runs ({', '.join(old)}) VALUES ({', '.join('?' * len(old))})",
+            [int(v) if isinstance(v, bool) else v for v in old.values()],
+        )
+    sql.close()
+    with Store.open_existing(db) as store:  # read as it is
+        assert store.version == 1 and store.records() == [record]
+    assert sqlite3.connect(db).execute(
+        "SELECT value FROM meta WHERE key = 'schema_version'"
+    ).fetchone() == ("1",)
+    with Store.create_or_open(db) as store:  # migrated for writing
+        assert store.version == 2 and store.records() == [record] and store.claims() == {}
+    with Store.open_existing(db) as store:
+        assert store.version == 2 and store.records()[0].family == "2_4"
+
+
+@pytest.mark.parametrize("section", ["study", "planner", "macros"])
+def test_the_committed_stores_report_as_committed(section: str) -> None:
+    db = REPO / "benchmarks" / "results" / f"{section}.sqlite"
+    committed = REPO / "benchmarks" / "results" / f"{section}-report.md"
+    if not db.exists() or not committed.exists():
+        pytest.skip("no committed benchmark store")
+    done = subprocess.run(
+        [sys.executable, "-m", "macrogen", "report", "--db", str(db)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert done.returncode == 0 and done.stdout == committed.read_text()
+
+
+def test_a_store_in_a_directory_that_cannot_be_written_is_read(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    db = tmp_path / "r.sqlite"
+    with Store.create_or_open(db) as store:
+        store.register_encodings(["std"])
+    real = os.access
+
+    def access(path: object, mode: int) -> bool:  # as for a user who cannot write tmp_path
+        return False if Path(str(path)) == tmp_path and mode & os.W_OK else real(path, mode)
+
+    monkeypatch.setattr(os, "access", access)
+    with Store.open_existing(db) as store:
+        assert store.encoding_order() == ["std"]
 
 
 # ---------------------------------------------------------------------------------------------

@@ -337,3 +337,36 @@ def test_summaries_agree_with_the_definitions(runs: list[tuple[bool, float]]) ->
         )
         assert better.par10 <= cell.par10
     assert len(json.loads(render(summarise(rows, ["e"]), "json"))) == 1
+
+
+def test_families_of_another_layout_make_a_table_of_their_own(tmp_path: Path) -> None:
+    rows = [
+        record("std", "2_4/a.lp", "solved", 2.0),
+        record("std", "lift/a.lp", "solved", 1.0),
+        record("maes", "lift/b.lp", "timeout", 10.0),
+        record("maes", "blocks10/x.lp", "solved", 3.0),
+        record("maes", "blocks9/x.lp", "solved", 4.0),
+    ]
+    assert (rows[1].family, rows[1].links, rows[1].angles) == ("lift", None, None)
+    summary = summarise(rows, ["std", "maes"])
+    text = render(summary, "markdown")
+    coverage = text.split("## PAR10")[0]
+    assert "### 4 angles" in coverage and "| 2 | 1 | 100.0 | – |" in coverage
+    others = coverage.split("### other families")[1]
+    lines = [line for line in others.splitlines() if line.startswith("|")]
+    assert lines[0] == "| family | instances | std | maes |"
+    # by name, numbers in order; lift has two instances, each encoding ran on one
+    assert lines[2:] == [
+        "| blocks9 | 1 | – | 100.0 |",
+        "| blocks10 | 1 | – | 100.0 |",
+        "| lift | 2 | 100.0\\* | 0.0\\* |",
+    ]
+    rows_csv = list(csv.reader(io.StringIO(render(summary, "csv"))))
+    assert rows_csv[0] == ["table", "family", "angles", "links", "instances", "std", "maes"]
+    assert ["coverage", "2_4", "4", "2", "1", "100.0", ""] in rows_csv
+    assert ["par10", "lift", "", "", "2", "1.0", "100.0"] in rows_csv
+    cells = json.loads(render(summary, "json"))
+    assert [c["family"] for c in cells] == ["2_4", "blocks9", "blocks10", "lift", "lift"]
+    assert "\\caption{Coverage (\\% of instances solved), other families}" in render(
+        summary, "latex"
+    )

@@ -89,9 +89,7 @@ class BenchSummary:
     def __str__(self) -> str:
         counts = ", ".join(f"{self.statuses.get(s, 0)} {s}" for s in STATUSES)
         other = f", {self.elsewhere} run by another process" if self.elsewhere else ""
-        return (
-            f"{self.pairs} pairs, {self.skipped} already stored{other}, {self.ran} run: {counts}"
-        )
+        return f"{self.pairs} pairs, {self.skipped} already stored{other}, {self.ran} run: {counts}"
 
 
 def pending_tasks(

@@ -14,6 +14,8 @@ import sys
 from dataclasses import dataclass
 from typing import Any
 
+import clingo
+
 from macrogen.commands._limits import refuse_huge_horizon, refuse_wrapped_integers
 from macrogen.commands._options import (
     CLINGO_MAX,
@@ -23,9 +25,9 @@ from macrogen.commands._options import (
     memory_mb,
     seconds,
 )
-from macrogen.errors import InputError
+from macrogen.errors import InputError, SourceLocation
 from macrogen.fileio import Named, refuse_duplicates
-from macrogen.plan import MODES, Plan, load_program, plan
+from macrogen.plan import MODES, Plan, clingo_error, load_program, plan
 from macrogen.processes import ChildError, run_in_child
 
 __all__ = ["EXIT_MEMOUT", "KILL_GRACE_S", "Memout", "plan_bounded", "register", "render", "run"]
@@ -34,7 +36,7 @@ KILL_GRACE_S = 0.5  # past its --timeout, the planning child is killed after thi
 EXIT_MEMOUT = 4  # the exit status of a planner out of memory under --memory-limit
 
 
-def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "plan",
         help="find a plan of least length (fewest steps)",
@@ -129,10 +131,26 @@ def _constants(items: list[str]) -> dict[str, str]:
     return out
 
 
+def _refuse_unloadable(files: list[str]) -> None:
+    """Let clingo read the files together, as the planner will, and say what it refuses
+    (two instances that both define ``#const timemax``, say) at its place."""
+    messages: list[str] = []
+    ctl = clingo.Control(logger=lambda _code, text: messages.append(text), message_limit=20)
+    for f in files:
+        try:
+            ctl.load(f)
+        except RuntimeError:
+            errors = [m for m in messages if ": error: " in m]
+            if errors:
+                raise clingo_error(errors[0]) from None
+            raise InputError("clingo cannot read this file", SourceLocation(f)) from None
+
+
 def _plan_checked(encoding_files: list[str], instances: list[str], options: dict[str, Any]) -> Plan:
     """In the child: refuse what clingo would misread or ground without end, then plan."""
     refuse_wrapped_integers([*encoding_files, *instances])
     program = load_program(encoding_files, instances)
+    _refuse_unloadable([*encoding_files, *instances])
     if program.tm.horizon is not None:
         refuse_huge_horizon([*instances, *encoding_files], [program.tm.horizon])
     return plan(encoding_files, instances, program=program, **options)
