@@ -224,8 +224,9 @@ class ChildOutcome:
     """How a call in a child ended.
 
     ``kind``: ``returned`` (``value`` is what the function returned), ``deadline`` (killed at
-    the deadline), ``memout`` (out of memory under the limit: ``detail`` says how), ``died``
-    (killed by a signal or exited without an answer: ``detail``). A :class:`MacrogenError`
+    the deadline), ``memout`` (out of memory under the limit, or died without an answer
+    under it: ``detail`` says how), ``died`` (killed by a signal or exited without an answer,
+    with no memory limit: ``detail``). A :class:`MacrogenError`
     raised in the child is raised again in the parent; any other exception too, as an error
     that carries the child's traceback.
     """
@@ -358,9 +359,10 @@ def _death(code: int, memory_mb: int | None, seconds: float, peak: int | None) -
         detail = f"killed by {name}"
     else:
         detail = f"exit status {code} without an answer"
-    if memory_mb is not None and code in (-signal.SIGKILL, -signal.SIGABRT, -signal.SIGSEGV):
-        # clingo aborts on std::bad_alloc in code that cannot throw; the kernel's OOM killer
-        # sends SIGKILL: under a memory limit, both are the limit's doing
+    if memory_mb is not None:
+        # Under the limit, a child that dies without an answer ran out of memory where it
+        # could not say so: clingo aborts on std::bad_alloc in code that cannot throw, glibc
+        # exits 127 when it cannot allocate a thread, the kernel's OOM killer sends SIGKILL.
         return ChildOutcome("memout", None, seconds, peak, detail)
     return ChildOutcome("died", None, seconds, peak, detail)
 

@@ -6,8 +6,8 @@
   (``#const timemax=2147483647.`` in an instance): reading such an instance grounds billions
   of time steps; refused at the definition.
 
-Both read the files with clingo's own parser; a file clingo cannot parse is left alone here
-(the stage that reads it reports its syntax error).
+Both read the files with clingo's own parser, through :func:`macrogen.asp.parse_program`
+(which refuses what clingo would choke on, at its place), or take a program already parsed.
 """
 
 from __future__ import annotations
@@ -18,32 +18,15 @@ from collections.abc import Iterable, Iterator
 import clingo
 import clingo.ast as A
 
+from macrogen.asp import Parsed, parse_program
 from macrogen.commands._options import CLINGO_MAX, MAX_HORIZON
 from macrogen.errors import EncodingSyntaxError, SourceLocation
+from macrogen.model import Num
 
-__all__ = ["refuse_huge_horizon", "refuse_wrapped_integers"]
+__all__ = ["huge_horizon", "refuse_huge_horizon", "refuse_wrapped_integers", "wrapped_integers"]
 
 # 2147483648 has ten digits: a file without a run of ten digits has no literal to wrap
-_LONG_DIGITS = re.compile(rb"[0-9]{10,}")
-
-
-def _read(path: str) -> bytes | None:
-    try:
-        with open(path, "rb") as handle:
-            return handle.read()
-    except OSError:
-        return None  # the stage that reads it names the problem
-
-
-def _statements(text: bytes) -> list[A.AST] | None:
-    found: list[A.AST] = []
-    try:
-        A.parse_string(
-            text.decode("utf-8"), found.append, logger=lambda _c, _m: None, message_limit=1
-        )
-    except (RuntimeError, UnicodeDecodeError):
-        return None
-    return found
+_LONG_DIGITS = re.compile(r"[0-9]{10,}")
 
 
 def _nodes(node: object) -> Iterator[A.AST]:
@@ -64,17 +47,14 @@ def _slice(lines: list[bytes], loc: A.Location) -> bytes:
     return lines[b.line - 1][b.column - 1 : e.column - 1]
 
 
-def refuse_wrapped_integers(paths: Iterable[str]) -> None:
-    """Raise :class:`EncodingSyntaxError` at the first integer literal that clingo wraps."""
-    for path in paths:
-        text = _read(path)
-        if text is None or not _LONG_DIGITS.search(text):
+def wrapped_integers(parsed: Parsed) -> None:
+    """Raise :class:`EncodingSyntaxError` at the first integer literal of a parsed program
+    that clingo wraps."""
+    for name, text in parsed.texts.items():
+        if not _LONG_DIGITS.search(text):
             continue
-        statements = _statements(text)
-        if statements is None:
-            continue
-        lines = text.split(b"\n")
-        for node in (n for s in statements for n in _nodes(s)):
+        lines = text.encode("utf-8").split(b"\n")
+        for node in (n for s in parsed.raw.get(name, []) for n in _nodes(s)):
             if node.ast_type != A.ASTType.SymbolicTerm:
                 continue
             if node.symbol.type != clingo.SymbolType.Number:
@@ -84,34 +64,52 @@ def refuse_wrapped_integers(paths: Iterable[str]) -> None:
                 raise EncodingSyntaxError(
                     f"the integer {literal.decode()} is beyond clingo's 32-bit integers (at most "
                     f"{CLINGO_MAX}); clingo would read it as {node.symbol.number}",
-                    SourceLocation(path, node.location.begin.line, node.location.begin.column),
+                    SourceLocation(name, node.location.begin.line, node.location.begin.column),
                 )
 
 
-def refuse_huge_horizon(paths: Iterable[str], names: Iterable[str]) -> None:
+def refuse_wrapped_integers(paths: Iterable[str]) -> None:
+    """:func:`wrapped_integers` of files (read with :func:`macrogen.asp.parse_program`, which
+    reports a file it cannot read or parse at its place); only files with a run of ten
+    digits are parsed."""
+    suspects = []
+    for path in paths:
+        try:
+            with open(path, "rb") as handle:
+                if _LONG_DIGITS.search(handle.read().decode("latin-1")):
+                    suspects.append(path)
+        except OSError:
+            continue  # the stage that reads it names the problem
+    if suspects:
+        wrapped_integers(parse_program(suspects))
+
+
+def huge_horizon(parsed: Parsed, names: Iterable[str]) -> None:
     """Raise :class:`EncodingSyntaxError` at a ``#const NAME = N.`` of a horizon constant
     (one of ``names``) with ``N`` above :data:`MAX_HORIZON`."""
     wanted = set(names)
-    if not wanted:
-        return
-    for path in paths:
-        text = _read(path)
-        if text is None or b"#const" not in text:
+    for stm in parsed.statements:
+        if stm.kind != "const" or stm.name not in wanted or not isinstance(stm.value, Num):
             continue
-        statements = _statements(text)
-        for stm in statements or ():
-            if stm.ast_type != A.ASTType.Definition or stm.name not in wanted:
-                continue
-            value = stm.value
-            if value.ast_type != A.ASTType.SymbolicTerm:
-                continue
-            if value.symbol.type != clingo.SymbolType.Number:
-                continue
-            if value.symbol.number > MAX_HORIZON:
-                raise EncodingSyntaxError(
-                    f"the horizon constant {stm.name} is {value.symbol.number}, more steps "
-                    f"than the planner tries (at most {MAX_HORIZON}): reading this instance "
-                    "would ground that many time steps; give a small value (the planner sets "
-                    "the horizon itself, up to --max-horizon)",
-                    SourceLocation(path, stm.location.begin.line, stm.location.begin.column),
-                )
+        if stm.value.value > MAX_HORIZON:
+            raise EncodingSyntaxError(
+                f"the horizon constant {stm.name} is {stm.value.value}, more steps than the "
+                f"planner tries (at most {MAX_HORIZON}): reading this instance would ground "
+                "that many time steps; give a small value (the planner sets the horizon "
+                "itself, up to --max-horizon)",
+                stm.location,
+            )
+
+
+def refuse_huge_horizon(paths: Iterable[str], names: Iterable[str]) -> None:
+    """:func:`huge_horizon` of files that define constants (parsed as above)."""
+    defining = []
+    for path in paths:
+        try:
+            with open(path, "rb") as handle:
+                if b"#const" in handle.read():
+                    defining.append(path)
+        except OSError:
+            continue
+    if defining:
+        huge_horizon(parse_program(defining), names)

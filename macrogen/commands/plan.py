@@ -16,11 +16,10 @@ from typing import Any
 
 import clingo
 
-from macrogen.commands._limits import refuse_huge_horizon, refuse_wrapped_integers
+from macrogen.commands._limits import huge_horizon, wrapped_integers
 from macrogen.commands._options import (
     CLINGO_MAX,
     MAX_HORIZON,
-    clingo_int,
     integer,
     memory_mb,
     seconds,
@@ -126,7 +125,10 @@ def _constants(items: list[str]) -> dict[str, str]:
             raise InputError(f"--const takes NAME=VALUE, not '{item}'")
         digits = value.strip().removeprefix("-")
         if digits.isdigit() and int(digits) > CLINGO_MAX:
-            clingo_int(value.strip())  # raises: clingo would wrap it
+            raise InputError(
+                f"--const {name}={value}: beyond clingo's 32-bit integers (at most "
+                f"{CLINGO_MAX}), which clingo would wrap"
+            )
         out[name] = value
     return out
 
@@ -148,11 +150,11 @@ def _refuse_unloadable(files: list[str]) -> None:
 
 def _plan_checked(encoding_files: list[str], instances: list[str], options: dict[str, Any]) -> Plan:
     """In the child: refuse what clingo would misread or ground without end, then plan."""
-    refuse_wrapped_integers([*encoding_files, *instances])
     program = load_program(encoding_files, instances)
+    wrapped_integers(program.parsed)
     _refuse_unloadable([*encoding_files, *instances])
     if program.tm.horizon is not None:
-        refuse_huge_horizon([*instances, *encoding_files], [program.tm.horizon])
+        huge_horizon(program.parsed, [program.tm.horizon])
     return plan(encoding_files, instances, program=program, **options)
 
 
