@@ -250,14 +250,15 @@ def _check_safety(name: str, statements: list[A.AST]) -> None:
         return
     loc = statements[0].location  # clingo never reports the added atom: any place will do
     never = A.Literal(loc, A.Sign.NoSign, A.SymbolicAtom(A.Function(loc, _NEVER, [], False)))
-    with A.ProgramBuilder(ctl) as builder:
-        for stm in statements:
-            if stm.ast_type == A.ASTType.Rule:
-                stm = stm.update(body=[*stm.body, never])
-            elif stm.ast_type == A.ASTType.Program and stm.name != "base":
-                parts.append((stm.name, [clingo.Number(1)] * len(stm.parameters)))
-            builder.add(stm)
     try:
+        # adding may fail too (a constant defined twice): clingo's first message says why
+        with A.ProgramBuilder(ctl) as builder:
+            for stm in statements:
+                if stm.ast_type == A.ASTType.Rule:
+                    stm = stm.update(body=[*stm.body, never])
+                elif stm.ast_type == A.ASTType.Program and stm.name != "base":
+                    parts.append((stm.name, [clingo.Number(1)] * len(stm.parameters)))
+                builder.add(stm)
         ctl.ground(parts)
     except RuntimeError:
         error = _syntax_error(name, messages)

@@ -16,6 +16,7 @@ import importlib
 import json
 import pkgutil
 import sys
+import unicodedata
 from collections.abc import Sequence
 
 from macrogen import commands
@@ -55,6 +56,17 @@ class _Parser(argparse.ArgumentParser):
         if _Parser.json_errors:
             _print_json(MacrogenError(f"{self.prog}: error: {line}").to_json())
         self.exit(2, f"{self.prog}: error: {line}\n")
+
+
+def _one_line(text: str) -> str:
+    """``text`` with control characters and line separators escaped (``\\x1e``): an error
+    quoting a stray character of a file stays one line on any terminal."""
+    return "".join(
+        c.encode("unicode_escape").decode("ascii")
+        if c != "\t" and unicodedata.category(c) in ("Cc", "Zl", "Zp")
+        else c
+        for c in text
+    )
 
 
 def _print_json(data: dict[str, object]) -> None:
@@ -103,7 +115,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             prefix = "" if err.location is not None else f"macrogen {args.command}: "
             if getattr(args, "json", False):
                 _print_json(err.to_json())
-            print(f"{prefix}{err}", file=sys.stderr)
+            print(_one_line(f"{prefix}{err}"), file=sys.stderr)
             return 2
         except KeyboardInterrupt as stop:
             what = "terminated" if exit_status(stop) == 143 else "interrupted"
