@@ -13,12 +13,12 @@ import sys
 from pathlib import Path
 
 from macrogen.asp import parse_program
-from macrogen.commands._limits import refuse_wrapped_integers
+from macrogen.commands._limits import refuse_huge_horizon, refuse_wrapped_integers
 from macrogen.commands._options import MAX_HORIZON, integer, seconds
-from macrogen.errors import InputError, SourceLocation
+from macrogen.errors import InputError, MacrogenError, SourceLocation
 from macrogen.fileio import Named, files_under, refuse_duplicates, refuse_overwriting, write_atomic
 from macrogen.parse import load_domain
-from macrogen.plan import MODES
+from macrogen.plan import MODES, load_program
 from macrogen.spec import read_spec
 from macrogen.suggest import (
     INSTANCE_SUFFIXES,
@@ -186,7 +186,7 @@ def _refuse_aliases(args: argparse.Namespace) -> None:
     refuse_overwriting([*outputs, *_saved(args)], inputs)
 
 
-def _ground_on(path: str) -> str:
+def _ground_on(path: str, encodings: list[str]) -> str:
     """The instance of --ground-on, refused here if clingo could not read it."""
     if not Path(path).is_file():
         what = (
@@ -194,8 +194,20 @@ def _ground_on(path: str) -> str:
         )
         raise InputError(f"{what} (--ground-on)", SourceLocation(path))
     parse_program([path])  # unreadable, not text, not ASCII or not ASP: one located line
-    refuse_wrapped_integers([path])
+    _refuse_misread_instances(encodings, [path])
     return path
+
+
+def _refuse_misread_instances(encodings: list[str], files: list[str]) -> None:
+    """Instances to solve or ground on: integers clingo would wrap, a horizon constant that
+    would ground without end (both run clingo in this process)."""
+    refuse_wrapped_integers(files)
+    try:
+        horizon = load_program(encodings, files[:1]).tm.horizon
+    except MacrogenError:
+        return  # solving them says what is wrong
+    if horizon is not None:
+        refuse_huge_horizon(files, [horizon])
 
 
 def run(args: argparse.Namespace) -> int:
@@ -203,10 +215,13 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("--evaluate scores macros on plans: give --plans or --instances")
     _refuse_aliases(args)
     refuse_wrapped_integers([args.encoding, *args.add])
+    if args.instances:
+        files = [str(f) for f in instance_files(args.instances)]
+        _refuse_misread_instances([args.encoding, *args.add], files)
     domain = load_domain([args.encoding])
     ground_on: str | None = args.ground_on
     if ground_on is not None:
-        ground_on = _ground_on(ground_on)
+        ground_on = _ground_on(ground_on, [args.encoding])
     plans: list[PlanTrace] | None = None
     notes: list[str] = []
     source = ""
@@ -218,7 +233,7 @@ def run(args: argparse.Namespace) -> int:
     elif args.instances:
         files = instance_files(args.instances)
         if ground_on is None:
-            ground_on = _ground_on(str(max(files, key=lambda f: f.stat().st_size)))
+            ground_on = _ground_on(str(max(files, key=lambda f: f.stat().st_size)), [args.encoding])
 
         def progress(instance: str, status: str) -> None:
             if args.verbose:
