@@ -399,7 +399,7 @@ def test_generate_command_reports_an_unusable_output(
     code = main(["generate", "--model", "extended", "--per-class", "1", "--out", str(blocker)])
     assert code == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "cannot create the directory" in err
+    assert err.count("\n") == 1 and "--out is a file: instances are written into a directory" in err
 
 
 # ---------------------------------------------------------------------------------------------

@@ -979,7 +979,8 @@ def test_bad_input_through_the_installed_command(tmp_path: Path) -> None:
         timeout=60,
     )
     assert done.returncode == 2
-    assert done.stdout == ""
+    # with --json the error is a JSON object on stdout too (tools that read stdout get one)
+    assert json.loads(done.stdout)["status"] == "error"
     assert done.stderr.count("\n") == 1
     assert done.stderr.startswith(f"{path}:4:1: g/2 is derived at T+1 from a")
 

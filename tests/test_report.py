@@ -13,6 +13,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from macrogen.bench import Record, Store
+from macrogen.bench.tasks import class_parameters
 from macrogen.cli import main
 from macrogen.report import (
     cactus_figure,
@@ -39,7 +40,7 @@ def record(
     finished: str = "2024-05-01T10:00:00.000+00:00",
 ) -> Record:
     cls = instance.split("/")[0]
-    links, angles = (int(x) for x in cls.split("_"))
+    links, angles = class_parameters(cls)
     return Record(
         encoding=encoding,
         encoding_hash=encoding_hash or f"hash-{encoding}",
@@ -47,6 +48,7 @@ def record(
         instance=instance,
         instance_path=f"/data/{instance}",
         instance_hash=f"hash-{instance}",
+        family=cls,
         links=links,
         angles=angles,
         mode=mode,
@@ -155,7 +157,17 @@ def test_json_is_one_flat_list_of_rows(db: Path, capsys: pytest.CaptureFixture[s
     rows = json.loads(out)
     assert all(
         set(r)
-        == {"encoding", "links", "angles", "instances", "solved", "coverage", "par10", "median_s"}
+        == {
+            "encoding",
+            "family",
+            "links",
+            "angles",
+            "instances",
+            "solved",
+            "coverage",
+            "par10",
+            "median_s",
+        }
         for r in rows
     )
     assert [(r["angles"], r["links"], r["encoding"]) for r in rows] == [
@@ -321,7 +333,40 @@ def test_summaries_agree_with_the_definitions(runs: list[tuple[bool, float]]) ->
     # Solving one more run never raises PAR10.
     if len(solved) < len(runs):
         better = summarise_cell(
-            "e", 2, 4, [*solved, TIMEOUT], [100.0] * (len(runs) - len(solved) - 1)
+            "e", "2_4", [*solved, TIMEOUT], [100.0] * (len(runs) - len(solved) - 1)
         )
         assert better.par10 <= cell.par10
     assert len(json.loads(render(summarise(rows, ["e"]), "json"))) == 1
+
+
+def test_families_of_another_layout_make_a_table_of_their_own(tmp_path: Path) -> None:
+    rows = [
+        record("std", "2_4/a.lp", "solved", 2.0),
+        record("std", "lift/a.lp", "solved", 1.0),
+        record("maes", "lift/b.lp", "timeout", 10.0),
+        record("maes", "blocks10/x.lp", "solved", 3.0),
+        record("maes", "blocks9/x.lp", "solved", 4.0),
+    ]
+    assert (rows[1].family, rows[1].links, rows[1].angles) == ("lift", None, None)
+    summary = summarise(rows, ["std", "maes"])
+    text = render(summary, "markdown")
+    coverage = text.split("## PAR10")[0]
+    assert "### 4 angles" in coverage and "| 2 | 1 | 100.0 | – |" in coverage
+    others = coverage.split("### other families")[1]
+    lines = [line for line in others.splitlines() if line.startswith("|")]
+    assert lines[0] == "| family | instances | std | maes |"
+    # by name, numbers in order; lift has two instances, each encoding ran on one
+    assert lines[2:] == [
+        "| blocks9 | 1 | – | 100.0 |",
+        "| blocks10 | 1 | – | 100.0 |",
+        "| lift | 2 | 100.0\\* | 0.0\\* |",
+    ]
+    rows_csv = list(csv.reader(io.StringIO(render(summary, "csv"))))
+    assert rows_csv[0] == ["table", "family", "angles", "links", "instances", "std", "maes"]
+    assert ["coverage", "2_4", "4", "2", "1", "100.0", ""] in rows_csv
+    assert ["par10", "lift", "", "", "2", "1.0", "100.0"] in rows_csv
+    cells = json.loads(render(summary, "json"))
+    assert [c["family"] for c in cells] == ["2_4", "blocks9", "blocks10", "lift", "lift"]
+    assert "\\caption{Coverage (\\% of instances solved), other families}" in render(
+        summary, "latex"
+    )

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from macrogen.check.inputs import Fluent, instance_paths, read_encoding
@@ -16,6 +15,7 @@ from macrogen.check.proof import ProofReport, prove
 from macrogen.check.report import CheckOptions, EquivalenceReport, InstanceResult, MacroSummary
 from macrogen.errors import InputError, MacrogenError, SourceLocation
 from macrogen.model import Domain
+from macrogen.processes import worker_pool
 
 __all__ = ["check", "prepare"]
 
@@ -103,14 +103,23 @@ def _check_instances(
             if fail_fast and r.differences:
                 break
     else:
-        with ProcessPoolExecutor(max_workers=min(jobs, len(files))) as pool:
-            futures = [pool.submit(check_instance, setup, f, left()) for f in files]
+        # workers that die with this process and are killed, not awaited, on an interrupt;
+        # the time left is taken when an instance starts, not when it was queued
+        with worker_pool(min(jobs, len(files))) as pool:
+            t_left = left()
+            end = None if t_left is None else time.time() + t_left
+            futures = [pool.submit(_check_until, setup, f, end) for f in files]
             for fut in futures:
                 r = fut.result()
                 results.append(r)
                 if progress is not None:
                     progress(r)
     return results
+
+
+def _check_until(setup: Setup, instance: str, end: float | None) -> InstanceResult:
+    """In a worker: the check of one instance, to end by the wall-clock time ``end``."""
+    return check_instance(setup, instance, None if end is None else end - time.time())
 
 
 def _summaries(results: list[InstanceResult]) -> dict[str, MacroSummary]:

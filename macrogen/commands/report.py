@@ -9,8 +9,9 @@ import argparse
 import sys
 
 from macrogen.bench.store import Record, Store
+from macrogen.commands._options import seconds
 from macrogen.errors import InputError
-from macrogen.fileio import write_atomic
+from macrogen.fileio import Named, refuse_overwriting, store_files, write_atomic
 from macrogen.report import (
     FORMATS,
     cactus_figure,
@@ -57,13 +58,19 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "(markdown, csv, json) instead of the tables; --plot draws the scatter plot",
     )
     parser.add_argument("--mode", help="only runs of this planning mode")
-    parser.add_argument("--timeout", type=float, metavar="S", help="only runs with this timeout")
+    parser.add_argument("--timeout", type=seconds, metavar="S", help="only runs with this timeout")
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     if args.format not in FORMATS:
         raise InputError(f"unknown format {args.format!r} (expected one of {', '.join(FORMATS)})")
+    outputs = [
+        Named.of(option, path)
+        for option, path in (("--output", args.output), ("--plot", args.plot))
+        if path
+    ]
+    refuse_overwriting(outputs, store_files("the results store (--db)", args.db))
     wanted = [n.strip() for n in args.encodings.split(",") if n.strip()] if args.encodings else None
     if args.scatter:
         wanted = [n.strip() for n in args.scatter.split(",") if n.strip()]
