@@ -7,6 +7,7 @@ import sys
 
 from macrogen.describe import action_text
 from macrogen.fileio import write_atomic
+from macrogen.pddl import is_pddl, pddl_text
 from macrogen.pipeline import compile_macros
 
 
@@ -30,7 +31,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def run(args: argparse.Namespace) -> int:
     compiled = compile_macros(args.base, args.spec)
-    text = compiled.text(only_macros=args.only_macros, incremental=args.incremental, name=args.out)
+    if is_pddl(args.base) or is_pddl(args.out):  # PDDL in, PDDL out (docs/pddl.md)
+        text = pddl_text(args, compiled.compositions)
+    else:
+        text = compiled.text(
+            only_macros=args.only_macros, incremental=args.incremental, name=args.out
+        )
     write_atomic(args.out, text)
     if not args.quiet:
         for c in compiled.compositions:

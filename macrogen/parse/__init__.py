@@ -52,6 +52,10 @@ __all__ = ["load_domain", "read_domain", "read_domain_text"]
 def load_domain(paths: str | Sequence[str]) -> Domain:
     """Read encoding files into a :class:`Domain`."""
     files = [paths] if isinstance(paths, str) else list(paths)
+    if any(f.lower().endswith(".pddl") for f in files):  # PDDL: one more front end
+        from macrogen.pddl import load_pddl_files
+
+        return load_pddl_files(files)
     parsed = parse_program(files)
     domain = read_domain(parsed, files)
     check_safety(parsed)  # after the reader, whose messages say more about what it cannot read

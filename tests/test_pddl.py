@@ -1,0 +1,294 @@
+"""PDDL as a front end: reading domains into schemas, refusals, macro domains written back."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from macrogen.cli import main
+from macrogen.compose import compose_all
+from macrogen.describe import domain_text
+from macrogen.errors import InputError
+from macrogen.model import NOT, Atom, Cmp, Effect, Lit, Sym, Var
+from macrogen.pddl import load_pddl_domain, read_pddl_text
+from macrogen.pddl.writer import macro_domain_text, schemas_domain_text
+from macrogen.spec import parse_spec
+
+DATA = Path(__file__).parent / "data" / "pddl"
+GRIPPER = str(DATA / "gripper.pddl")
+BLOCKS = str(DATA / "blocks.pddl")
+BRIEFCASE = str(DATA / "briefcase.pddl")
+
+
+def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+# ---------------------------------------------------------------------------------------------
+# reading
+
+GRIPPER_TABLE = """\
+move(From,To)    {f}:7:3
+  static     room(From); room(To); From != To
+  pre        at_robby(From)
+  add        at_robby(To)
+  del        at_robby(From)
+
+pick(B,R,G)    {f}:11:3
+  static     ball(B); room(R); gripper(G)
+  pre        at(B,R); at_robby(R); free(G)
+  add        carry(B,G)
+  del        at(B,R); free(G)
+
+drop(B,R,G)    {f}:15:3
+  static     ball(B); room(R); gripper(G)
+  pre        carry(B,G); at_robby(R)
+  add        at(B,R); free(G)
+  del        carry(B,G)
+
+fluents      at/3, at_robby/2, carry/3, free/2
+statics      ball/1, gripper/1, room/1
+auxiliaries  -
+horizon      -
+convention   pddl
+"""
+
+
+def test_parse_gripper_table(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run(capsys, "parse", GRIPPER)
+    assert (code, err) == (0, "")
+    assert out == GRIPPER_TABLE.format(f=GRIPPER)
+
+
+def test_blocks_schemas() -> None:
+    d = load_pddl_domain(BLOCKS).domain
+    assert [a.name for a in d.actions] == ["pick_up", "put_down", "stack", "unstack"]
+    unstack = d.actions[3]
+    assert unstack.params == ("X", "Y")
+    assert [str(a) for a in unstack.pre] == ["on(X,Y)", "clear(X)", "handempty"]
+    assert [str(e) for e in unstack.add] == ["holding(X)", "clear(Y)"]
+    assert [str(e) for e in unstack.delete] == ["on(X,Y)", "clear(X)", "handempty"]
+    assert [str(f) for f in d.fluents] == [
+        "clear/2",
+        "handempty/1",
+        "holding/2",
+        "on/3",
+        "ontable/2",
+    ]
+    assert [str(s) for s in d.statics] == ["block/1"]
+
+
+def test_briefcase_conditional_forall_negative_constants() -> None:
+    d = load_pddl_domain(BRIEFCASE).domain
+    move = d.action("move")
+    assert move is not None
+    x, to, frm = Var("X"), Var("To"), Var("From")
+    case = Sym("case")
+    assert move.static[-1] == Cmp("!=", frm, to)
+    assert move.pre == (Atom("at", (case, frm)),)
+    assert move.add == (Effect(Atom("at", (case, to))),)
+    cond = (Lit(Atom("portable", (x,))), Lit(Atom("in", (x,))))
+    assert move.conditional == (Effect(Atom("at", (x, to)), cond),)
+    assert move.delete == (Effect(Atom("at", (case, frm))), Effect(Atom("at", (x, frm)), cond))
+    put_in = d.action("put_in")
+    assert put_in is not None
+    assert put_in.pre_neg == (Atom("in", (x,)), Atom("locked"))
+    # the subtype is a static rule, as in an ASP encoding (`thing(X) :- portable(X).`)
+    assert [s.text for s in d.statements] == ["thing(X) :- portable(X)."]
+
+
+def test_static_preconditions_are_static() -> None:
+    text = """(define (domain d) (:requirements :strips :negative-preconditions)
+      (:predicates (link ?a ?b) (at ?a) (bad ?a))
+      (:action go :parameters (?a ?b)
+        :precondition (and (at ?a) (link ?a ?b) (not (bad ?b)))
+        :effect (and (at ?b) (not (at ?a)))))"""
+    go = read_pddl_text(text, "d.pddl").domain.actions[0]
+    assert go.static == (
+        Lit(Atom("link", (Var("A"), Var("B")))),
+        Lit(Atom("bad", (Var("B"),)), NOT),
+    )
+    assert go.pre == (Atom("at", (Var("A"),)),)
+
+
+# ---------------------------------------------------------------------------------------------
+# refusals: one line, file:line:col, exit 2, nothing written
+
+HEAD = "(define (domain d)\n"
+
+
+@pytest.mark.parametrize(
+    ("text", "where", "message"),
+    [
+        (
+            HEAD + " (:requirements :strips :durative-actions))",
+            "2:25",
+            ":durative-actions is not read",
+        ),
+        (HEAD + " (:requirements :adl))", "2:17", ":adl is not read"),
+        (HEAD + " (:requirements :numeric-fluents))", "2:17", ":numeric-fluents is not read"),
+        (HEAD + " (:requirements :derived-predicates))", "2:17", ":derived-predicates is not"),
+        (HEAD + " (:requirements :action-costs))", "2:17", ":action-costs is not read"),
+        (HEAD + " (:functions (f)))", "2:2", ":functions (numeric fluents) is not read"),
+        (HEAD + " (:derived (p) (q)))", "2:2", ":derived (derived predicates) is not read"),
+        (HEAD + " (:durative-action a))", "2:2", ":durative-action is not read"),
+        (
+            HEAD + " (:predicates (p) (q))\n (:action a :parameters ()\n"
+            "  :precondition (or (p) (q)) :effect (p)))",
+            "4:17",
+            "a disjunction 'or' (:disjunctive-preconditions) is not read",
+        ),
+        (
+            HEAD + " (:predicates (p ?x))\n (:action a :parameters ()\n"
+            "  :precondition (exists (?x) (p ?x)) :effect (p ?x)))",
+            "4:17",
+            "an existential 'exists' (:existential-preconditions) is not read",
+        ),
+        (
+            HEAD + " (:predicates (p ?x))\n (:action a :parameters ()\n"
+            "  :precondition (forall (?x) (p ?x)) :effect (p ?x)))",
+            "4:17",
+            "a universal precondition 'forall' (:universal-preconditions) is not read",
+        ),
+        (
+            HEAD + " (:predicates (p))\n (:action a :parameters ()\n"
+            "  :effect (increase (total-cost) 1)))",
+            "4:11",
+            "a numeric effect 'increase' (:numeric-fluents) is not read",
+        ),
+        (
+            HEAD + " (:types a b)\n (:predicates (p))\n (:action x :parameters (?v - (either a b))"
+            "\n  :effect (p)))",
+            "4:31",
+            "an 'either' type is not read",
+        ),
+        (
+            HEAD + " (:predicates (p))\n (:action a :parameters () :effect (p))",
+            "1:1",
+            "never closed",
+        ),
+        (
+            HEAD + " (:predicates (p))\n (:action a :parameters () :effekt (p)))",
+            "3:28",
+            "unexpected ':effekt'",
+        ),
+        ("(define (problem p) (:domain d))", "1:1", "not a PDDL domain (a problem file?)"),
+    ],
+)
+def test_refusals(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str, where: str, message: str
+) -> None:
+    path = tmp_path / "d.pddl"
+    path.write_text(text)
+    code, out, err = run(capsys, "parse", str(path))
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert err.startswith(f"{path}:{where}: ")
+    assert message in err
+
+
+def test_undeclared_variable_refused() -> None:
+    text = HEAD + " (:predicates (p ?x))\n (:action a :parameters () :effect (p ?y)))"
+    with pytest.raises(InputError, match=r"d.pddl:3:39: the variable \?y is not a parameter"):
+        read_pddl_text(text, "d.pddl")
+
+
+# ---------------------------------------------------------------------------------------------
+# writing
+
+
+@pytest.mark.parametrize("path", [GRIPPER, BLOCKS, BRIEFCASE])
+def test_round_trip_schemas(path: str) -> None:
+    """PDDL -> schemas -> PDDL -> schemas gives the same schemas."""
+    source = load_pddl_domain(path)
+    again = read_pddl_text(schemas_domain_text(source, source.domain.actions), "again.pddl")
+
+    assert {a.name: a for a in again.domain.actions} == {a.name: a for a in source.domain.actions}
+    assert again.domain.fluents == source.domain.fluents
+    assert again.domain.statics == source.domain.statics
+
+
+def test_compose_pick_move_gripper(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    spec = tmp_path / "g.macros"
+    spec.write_text("macro pick_move = pick ; move.\n")
+    out = tmp_path / "macro-domain.pddl"
+    code, _, err = run(capsys, "compose", GRIPPER, str(spec), "--out", str(out))
+    assert (code, err) == (0, "")
+    back = load_pddl_domain(str(out)).domain
+    assert [a.name for a in back.actions] == ["drop", "move", "pick", "pick_move"]
+    m = back.action("pick_move")
+    assert m is not None
+    # by hand: pick(B,R,G) ; move(R,To)
+    #   pre = pre(pick) ∪ (pre(move) \ add(pick)) = {at(B,R), at_robby(R), free(G)}
+    #   add = (add(pick) \ del(move)) ∪ add(move) = {carry(B,G), at_robby(To)}
+    #   del = (del(pick) \ add(move)) ∪ del(move) = {at(B,R), free(G), at_robby(R)}
+    #   static: the four parameters typed, and move's From != To with From = R
+    assert m.params == ("B", "R", "G", "To")
+    assert set(map(str, m.pre)) == {"at(B,R)", "at_robby(R)", "free(G)"}
+    assert m.pre_neg == ()
+    assert {str(e) for e in m.add} == {"carry(B,G)", "at_robby(To)"}
+    assert {str(e) for e in m.delete} == {"at(B,R)", "free(G)", "at_robby(R)"}
+    assert set(map(str, m.static)) == {"ball(B)", "room(R)", "gripper(G)", "room(To)", "R != To"}
+    # the simple actions are written as they were
+    base = load_pddl_domain(GRIPPER).domain
+    for a in base.actions:
+        assert back.action(a.name) == a
+
+
+def test_compose_round_trip_macros_briefcase(tmp_path: Path) -> None:
+    """Macros with conditional effects under forall, written and read back, are the composed
+    schemas (literal order aside)."""
+    source = load_pddl_domain(BRIEFCASE)
+    specs = parse_spec("macro out_move = move ; take_out.\nmacro go = unlock ; move.\n", "b.macros")
+    comps = compose_all(source.domain, specs)
+    assert all(not c.rules for c in comps)
+    assert all(c.macro.schema.conditional for c in comps)
+    back = read_pddl_text(macro_domain_text(source, comps), "m.pddl").domain
+    for c in comps:
+        m, b = c.macro.schema, back.action(c.macro.name)
+        assert b is not None
+        assert b.params == m.params
+        for part in ("static", "pre", "pre_neg", "add", "delete", "conditional"):
+            assert set(getattr(b, part)) == set(getattr(m, part)), part
+
+
+def test_compose_refuses_intermediate_states(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """put_in ; move: move's conditional effect reads in(X) after put_in changed it, which the
+    composer states with rules of the macro's own: PDDL cannot, and the command says so."""
+    spec = tmp_path / "b.macros"
+    spec.write_text("macro load_go = put_in ; move.\n")
+    out = tmp_path / "m.pddl"
+    code, _, err = run(capsys, "compose", BRIEFCASE, str(spec), "--out", str(out))
+    assert code == 2 and not out.exists()
+    assert "macro 'load_go' cannot be written in PDDL: its composition needs rules" in err
+    assert err.count("\n") == 1
+
+
+def test_compose_only_macros_and_refusals(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    spec = tmp_path / "g.macros"
+    spec.write_text("macro pick_move = pick ; move.\n")
+    out = tmp_path / "m.pddl"
+    code, _, _ = run(capsys, "compose", GRIPPER, str(spec), "--out", str(out), "--only-macros")
+    assert code == 0
+    assert [a.name for a in load_pddl_domain(str(out)).domain.actions] == ["pick_move"]
+    lp = tmp_path / "m.lp"
+    code, _, err = run(capsys, "compose", GRIPPER, str(spec), "--out", str(lp))
+    assert code == 2 and "give --out FILE.pddl" in err and not lp.exists()
+    code, _, err = run(
+        capsys, "compose", GRIPPER, str(spec), "--out", str(tmp_path / "i.pddl"), "--incremental"
+    )
+    assert code == 2 and "multi-shot" in err and not (tmp_path / "i.pddl").exists()
+
+
+def test_domain_text_of_pddl_is_the_same_table_as_asp() -> None:
+    """The table of a PDDL domain is the one `macrogen parse` prints for an ASP encoding."""
+    d = load_pddl_domain(GRIPPER).domain
+    assert domain_text(d).startswith("move(From,To)")
