@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
+import strips
+from hypothesis import HealthCheck, assume, given, settings
 
 from macrogen.cli import main
 from macrogen.compose import compose_all
 from macrogen.describe import domain_text
 from macrogen.errors import InputError
 from macrogen.model import NOT, Atom, Cmp, Effect, Lit, Sym, Var
+from macrogen.parse import read_domain_text
 from macrogen.pddl import load_pddl_domain, read_pddl_text
 from macrogen.pddl.writer import macro_domain_text, schemas_domain_text
 from macrogen.spec import parse_spec
@@ -292,3 +296,72 @@ def test_domain_text_of_pddl_is_the_same_table_as_asp() -> None:
     """The table of a PDDL domain is the one `macrogen parse` prints for an ASP encoding."""
     d = load_pddl_domain(GRIPPER).domain
     assert domain_text(d).startswith("move(From,To)")
+
+
+# ---------------------------------------------------------------------------------------------
+# properties on random STRIPS domains (tests/strips.py): the PDDL reading is the ASP reading
+
+
+def _pddl_arg(a: object) -> str:
+    return f"?{str(a).lower()}" if isinstance(a, str) else f"o{a}"
+
+
+def _pddl_lit(f: str, args: tuple[object, ...], neg: bool = False) -> str:
+    text = f"({' '.join([f, *map(_pddl_arg, args)])})"
+    return f"(not {text})" if neg else text
+
+
+def render_pddl(dom: strips.Dom) -> str:
+    """The random domain as PDDL (objects o1..o3 as constants of type obj)."""
+    preds = " ".join(
+        f"({f} {' '.join(f'?v{i} - obj' for i in range(n))})" for f, n in strips.FLUENTS.items()
+    )
+    out = [
+        "(define (domain random)",
+        "(:requirements :strips :typing :negative-preconditions :equality)",
+        "(:types obj) (:constants o1 o2 o3 - obj)",
+        f"(:predicates {preds})",
+    ]
+    for a in dom.actions:
+        params = " ".join(f"?{p.lower()} - obj" for p in a.params)
+        pre = [_pddl_lit(f, args) for f, args in a.pre]
+        pre += [f"(not (= ?{x.lower()} ?{y.lower()}))" for x, y in a.differ]
+        pre += [_pddl_lit(f, args, True) for f, args in a.pre_neg]
+        eff = [_pddl_lit(f, args) for f, args in a.add]
+        eff += [_pddl_lit(f, args, True) for f, args in a.delete]
+        out.append(
+            f"(:action {a.name} :parameters ({params}) :precondition (and {' '.join(pre)}) "
+            f":effect (and {' '.join(eff)}))"
+        )
+    return "\n".join(out) + ")\n"
+
+
+def _strings(xs: object) -> set[str]:
+    """Literals as text, ASP's numbers written as the PDDL constants (1 is o1)."""
+    return {re.sub(r"\b([123])\b", r"o\1", str(x)) for x in xs}  # type: ignore[attr-defined]
+
+
+@settings(deadline=None, max_examples=40, suppress_health_check=[HealthCheck.too_slow])
+@given(dom=strips.domain(plain=True))
+def test_pddl_reading_is_the_asp_reading(dom: strips.Dom) -> None:
+    assume(all("_" not in args for a in dom.actions for _, args in a.delete))
+    asp = read_domain_text(strips.render(dom), "random.lp")
+    pddl = read_pddl_text(render_pddl(dom), "random.pddl")
+    for a in dom.actions:
+        x, y = asp.action(a.name), pddl.domain.action(a.name)
+        assert x is not None and y is not None
+        assert x.params == y.params
+        # a predicate no action changes is static in PDDL (ASP: a fluent by its frame rule)
+        fixed = {s.name for s in pddl.domain.statics}
+        static = [*x.static, *(Lit(p) for p in x.pre if p.pred in fixed)]
+        static += [Lit(p, NOT) for p in x.pre_neg if p.pred in fixed]
+        assert _strings(static) == _strings(y.static)
+        assert _strings(p for p in x.pre if p.pred not in fixed) == _strings(y.pre)
+        assert _strings(p for p in x.pre_neg if p.pred not in fixed) == _strings(y.pre_neg)
+        for part in ("add", "delete", "conditional"):
+            assert _strings(e.atom for e in getattr(x, part)) == _strings(
+                e.atom for e in getattr(y, part)
+            ), part
+    # and back: the schemas written as PDDL read as the same schemas
+    again = read_pddl_text(schemas_domain_text(pddl, pddl.domain.actions), "again.pddl")
+    assert {a.name: a for a in again.domain.actions} == {a.name: a for a in pddl.domain.actions}
