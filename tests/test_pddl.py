@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import clingo
 import pytest
 import strips
 from hypothesis import HealthCheck, assume, given, settings
@@ -15,7 +16,8 @@ from macrogen.describe import domain_text
 from macrogen.errors import InputError
 from macrogen.model import NOT, Atom, Cmp, Effect, Lit, Sym, Var
 from macrogen.parse import read_domain_text
-from macrogen.pddl import load_pddl_domain, read_pddl_text
+from macrogen.pddl import asp_outputs, load_pddl_domain, read_pddl_text
+from macrogen.pddl.asp import domain_asp
 from macrogen.pddl.writer import macro_domain_text, schemas_domain_text
 from macrogen.spec import parse_spec
 
@@ -284,12 +286,14 @@ def test_compose_only_macros_and_refusals(
     assert code == 0
     assert [a.name for a in load_pddl_domain(str(out)).domain.actions] == ["pick_move"]
     lp = tmp_path / "m.lp"
-    code, _, err = run(capsys, "compose", GRIPPER, str(spec), "--out", str(lp))
+    code, _, err = run(capsys, "compose", GRIPPER, str(spec), "--out", str(lp), "--to", "pddl")
     assert code == 2 and "give --out FILE.pddl" in err and not lp.exists()
+    code, _, err = run(capsys, "compose", GRIPPER, str(spec), "--out", str(out), "--to", "asp")
+    assert code == 2 and "give --out FILE.lp" in err
     code, _, err = run(
         capsys, "compose", GRIPPER, str(spec), "--out", str(tmp_path / "i.pddl"), "--incremental"
     )
-    assert code == 2 and "multi-shot" in err and not (tmp_path / "i.pddl").exists()
+    assert code == 2 and "are for --to asp" in err and not (tmp_path / "i.pddl").exists()
 
 
 def test_domain_text_of_pddl_is_the_same_table_as_asp() -> None:
@@ -341,7 +345,11 @@ def _strings(xs: object) -> set[str]:
     return {re.sub(r"\b([123])\b", r"o\1", str(x)) for x in xs}  # type: ignore[attr-defined]
 
 
-@settings(deadline=None, max_examples=40, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    deadline=None,
+    max_examples=40,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+)
 @given(dom=strips.domain(plain=True))
 def test_pddl_reading_is_the_asp_reading(dom: strips.Dom) -> None:
     assume(all("_" not in args for a in dom.actions for _, args in a.delete))
@@ -365,3 +373,55 @@ def test_pddl_reading_is_the_asp_reading(dom: strips.Dom) -> None:
     # and back: the schemas written as PDDL read as the same schemas
     again = read_pddl_text(schemas_domain_text(pddl, pddl.domain.actions), "again.pddl")
     assert {a.name: a for a in again.domain.actions} == {a.name: a for a in pddl.domain.actions}
+
+
+# ---------------------------------------------------------------------------------------------
+# PDDL to ASP: clingo plans the translated problems at the optimal lengths computed by hand
+
+
+def _solvable(program: str, horizon: int) -> bool:
+    ctl = clingo.Control(["-c", f"timemax={horizon}", "--warn=none"])
+    ctl.add("base", [], program)
+    ctl.ground([("base", [])])
+    return bool(ctl.solve().satisfiable)
+
+
+def test_to_asp_gripper_plans_at_the_optimal_length(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Two balls from rooma to roomb: pick, pick, move, drop, drop (5 steps; 4 cannot: two
+    picks, two drops and a move). With pick_move the pick before the move and the move are one
+    step: 4 (3 cannot: only one move to merge)."""
+    problem = str(DATA / "gripper-2balls.pddl")
+    spec = str(DATA / "gripper.macros")
+    out = tmp_path / "g.lp"
+    code, _, err = run(
+        capsys, "compose", GRIPPER, spec, "--to", "asp", "--out", str(out), "--problem", problem
+    )
+    assert (code, err) == (0, "")
+    facts = (tmp_path / "gripper-2balls.lp").read_text()
+    macros = out.read_text() + facts
+    simple = load_pddl_domain(GRIPPER)
+    plain = domain_asp(simple) + facts
+    assert (_solvable(plain, 4), _solvable(plain, 5)) == (False, True)
+    assert (_solvable(macros, 3), _solvable(macros, 4)) == (False, True)
+    # the translated encoding reads back as the PDDL schemas (the ASP parser as the oracle)
+    asp = read_domain_text(domain_asp(simple), "g.lp")
+    for a in simple.domain.actions:
+        b = asp.action(a.name)
+        assert b is not None
+        assert (b.params, b.static, b.pre, b.pre_neg) == (a.params, a.static, a.pre, a.pre_neg)
+        assert [e.atom for e in b.add] == [e.atom for e in a.add]
+        assert {e.atom for e in b.delete} == {e.atom for e in a.delete}
+
+
+def test_to_asp_briefcase_conditional_effects(tmp_path: Path) -> None:
+    """The case carries the paper (a conditional effect under forall): 3 steps, not 2."""
+    problem = str(DATA / "briefcase-1.pddl")
+    (_, encoding), (_, facts) = asp_outputs(
+        BRIEFCASE, str(DATA / "briefcase.macros"), str(tmp_path / "b.lp"), [problem]
+    )
+    plain = domain_asp(load_pddl_domain(BRIEFCASE)) + facts
+    assert (_solvable(plain, 2), _solvable(plain, 3)) == (False, True)
+    # go_out = move ; take_out: the last two steps in one
+    assert (_solvable(encoding + facts, 1), _solvable(encoding + facts, 2)) == (False, True)

@@ -7,7 +7,7 @@ import sys
 
 from macrogen.describe import action_text
 from macrogen.fileio import write_atomic
-from macrogen.pddl import is_pddl, pddl_text
+from macrogen.pddl import is_pddl, pddl_outputs
 from macrogen.pipeline import compile_macros
 
 
@@ -26,18 +26,31 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--only-macros", action="store_true", help="drop the simple actions")
     p.add_argument("--incremental", action="store_true", help="clingo's multi-shot form")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    p.add_argument(
+        "--to",
+        choices=["pddl", "asp"],
+        help="for a PDDL base: write PDDL (default for OUT.pddl) or an ASP encoding (docs/pddl.md)",
+    )
+    p.add_argument(
+        "--problem",
+        action="append",
+        metavar="PROBLEM.pddl",
+        help="with --to asp: also write the problem's facts beside OUT as PROBLEM.lp",
+    )
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     compiled = compile_macros(args.base, args.spec)
-    if is_pddl(args.base) or is_pddl(args.out):  # PDDL in, PDDL out (docs/pddl.md)
-        text = pddl_text(args, compiled.compositions)
+    if is_pddl(args.base) or is_pddl(args.out):  # PDDL in, PDDL or ASP out (docs/pddl.md)
+        outputs = pddl_outputs(args, compiled.compositions)
     else:
         text = compiled.text(
             only_macros=args.only_macros, incremental=args.incremental, name=args.out
         )
-    write_atomic(args.out, text)
+        outputs = [(args.out, text)]
+    for path, text in outputs:
+        write_atomic(path, text)
     if not args.quiet:
         for c in compiled.compositions:
             sys.stdout.write(c.macro.spec_text() + "\n")

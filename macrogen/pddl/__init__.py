@@ -9,8 +9,9 @@ from __future__ import annotations
 
 from argparse import Namespace
 from collections.abc import Sequence
+from pathlib import Path
 
-from macrogen.compose import Composition
+from macrogen.compose import Composition, compose_all
 from macrogen.errors import InputError, SourceLocation
 from macrogen.model import Domain
 from macrogen.pddl.reader import READ_REQUIREMENTS, PddlSource, load_pddl_domain, read_pddl_text
@@ -18,10 +19,12 @@ from macrogen.pddl.reader import READ_REQUIREMENTS, PddlSource, load_pddl_domain
 __all__ = [
     "READ_REQUIREMENTS",
     "PddlSource",
+    "asp_outputs",
     "is_pddl",
     "load_pddl_domain",
     "load_pddl_files",
     "macro_domain",
+    "pddl_outputs",
     "read_pddl_text",
 ]
 
@@ -50,21 +53,69 @@ def macro_domain(base: str, compositions: Sequence[Composition], *, only_macros:
     return macro_domain_text(load_pddl_domain(base), compositions, only_macros=only_macros)
 
 
-def pddl_text(args: Namespace, compositions: Sequence[Composition]) -> str:
-    """What ``macrogen compose`` writes for a PDDL base (the hook of commands/compose.py)."""
+def pddl_outputs(args: Namespace, compositions: Sequence[Composition]) -> list[tuple[str, str]]:
+    """What ``macrogen compose`` writes for a PDDL base (the hook of commands/compose.py):
+    ``(path, text)`` pairs, all made before anything is written."""
+    to = getattr(args, "to", None) or ("pddl" if is_pddl(args.out) else "asp")
+    problems: list[str] = list(getattr(args, "problem", None) or [])
     if not is_pddl(args.base):
         raise InputError(
             "writing a PDDL domain from an ASP encoding is not implemented (issue 15): "
             "compose a PDDL base, or write OUT.lp",
             SourceLocation(args.out),
         )
-    if not is_pddl(args.out):
-        raise InputError(
-            "a PDDL base writes a PDDL domain: give --out FILE.pddl (the translation to ASP "
-            "is not implemented yet)",
-            SourceLocation(args.out),
-        )
-    if args.incremental:
-        raise InputError("--incremental is clingo's multi-shot form: not for PDDL", None)
+    if to == "pddl" and not is_pddl(args.out):
+        raise InputError("--to pddl writes a PDDL domain: give --out FILE.pddl", None)
+    if to == "asp" and is_pddl(args.out):
+        raise InputError("--to asp writes an ASP encoding: give --out FILE.lp", None)
+    if to == "pddl" and (args.incremental or problems):
+        raise InputError("--incremental and --problem are for --to asp", None)
     (base,) = args.base
-    return macro_domain(base, compositions, only_macros=args.only_macros)
+    if to == "pddl":
+        return [(args.out, macro_domain(base, compositions, only_macros=args.only_macros))]
+    return asp_outputs(
+        base,
+        args.spec,
+        args.out,
+        problems,
+        only_macros=args.only_macros,
+        incremental=args.incremental,
+    )
+
+
+def asp_outputs(
+    base: str,
+    spec: str,
+    out: str,
+    problems: Sequence[str],
+    *,
+    only_macros: bool = False,
+    incremental: bool = False,
+) -> list[tuple[str, str]]:
+    """The ASP macro encoding of the PDDL domain ``base`` (its actions in the internal form,
+    read by the ASP parser, composed and emitted as for any encoding), and the facts of each
+    problem, written beside ``out`` as ``PROBLEM.lp``."""
+    from macrogen.emit import emit
+    from macrogen.parse import read_domain_text
+    from macrogen.pddl.asp import domain_asp, problem_asp
+    from macrogen.spec import read_spec
+
+    source = load_pddl_domain(base)
+    name = str(Path(base).with_suffix(".lp"))
+    text = domain_asp(source)
+    domain = read_domain_text(text, name)
+    comps = compose_all(domain, read_spec(spec))
+    encoding = emit(
+        domain,
+        comps,
+        only_macros=only_macros,
+        incremental=incremental,
+        sources={name: text},
+        header=f"Macros from {spec} over the PDDL domain {base}; run `macrogen compose`.",
+        name=out,
+    )
+    outputs = [(out, encoding)]
+    for p in problems:
+        target = str(Path(out).parent / Path(p).with_suffix(".lp").name)
+        outputs.append((target, problem_asp(source, p)))
+    return outputs

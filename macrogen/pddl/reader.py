@@ -49,7 +49,13 @@ from macrogen.model import (
 )
 from macrogen.pddl.sexp import SList, SToken, read_sexps
 
-__all__ = ["READ_REQUIREMENTS", "PddlSource", "load_pddl_domain", "read_pddl_text"]
+__all__ = [
+    "READ_REQUIREMENTS",
+    "PddlSource",
+    "load_pddl_domain",
+    "parse_guarded",
+    "read_pddl_text",
+]
 
 READ_REQUIREMENTS = (
     ":strips",
@@ -213,9 +219,15 @@ def _check_variables(action: SList) -> None:
 
 
 def _parse(text: str, file: str) -> PddlDomain:
+    result: PddlDomain = parse_guarded(DomainParser(), text, file)
+    return result
+
+
+def parse_guarded(parser: Any, text: str, file: str) -> Any:
+    """``parser(text)`` (a parser of the pddl package), its errors as one-line InputErrors."""
     limit = getattr(sys, "tracebacklimit", None)
     try:
-        result: PddlDomain = DomainParser()(text)
+        result = parser(text)
     except lark.exceptions.UnexpectedInput as e:
         line, column = getattr(e, "line", 0), getattr(e, "column", 0)
         word = _word_at(text, line, column)

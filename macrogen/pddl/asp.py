@@ -1,0 +1,167 @@
+"""PDDL to ASP: a PDDL domain as an encoding in macrogen's internal form, a problem as facts.
+
+The encoding is the plain time-indexed style (docs/encoding-conventions.md): one choice rule
+per action (types and static conditions, preconditions at ``T``), one rule per add effect
+(``f(..,T+1) :- a(..,T), condition``), deletes through an auxiliary ``del_f`` that is the
+exception of the fluent's frame rule, at most one action per step, the horizon ``timemax``.
+Types are unary statics (``room(X)``), subtypes rules ``thing(X) :- portable(X).``, every
+object also an ``object``. PDDL names are case-insensitive: the ASP names are in lower case,
+``-`` written ``_``.
+
+>>> text = domain_asp(load_pddl_domain("gripper.pddl"))     # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+from pddl.core import Problem
+from pddl.logic.base import And, Not
+from pddl.logic.predicates import EqualTo, Predicate
+from pddl.parser.problem import ProblemParser
+
+from macrogen.errors import InputError, SourceLocation
+from macrogen.fileio import read_text
+from macrogen.model import NOT, ActionSchema, Atom, BodyLit, Cmp, Effect, Lit, Sym, Term, Var
+from macrogen.pddl.reader import PddlSource, internal_name, parse_guarded
+
+__all__ = ["domain_asp", "problem_asp"]
+
+
+def _term(t: Term) -> str:
+    if isinstance(t, Sym):
+        return t.name.lower()
+    return str(t)
+
+
+def _atom(a: Atom, time: str | None = None) -> str:
+    args = [_term(x) for x in a.args]
+    if time is not None:
+        args.append(time)
+    return f"{a.pred.lower()}({','.join(args)})" if args else a.pred.lower()
+
+
+def _lit(b: BodyLit, fluents: set[str], time: str = "T") -> str:
+    if isinstance(b, Lit):
+        t = time if b.atom.pred in fluents else None
+        return ("not " if b.sign == NOT else "") + _atom(b.atom, t)
+    if isinstance(b, Cmp):
+        return f"{_term(b.left)} {b.op} {_term(b.right)}"
+    raise InputError(f"'{b}' has no ASP form here")
+
+
+def _head(a: ActionSchema, time: str = "T") -> str:
+    return _atom(Atom(a.name, tuple(Var(p) for p in a.params)), time)
+
+
+def _untyped(a: ActionSchema) -> list[str]:
+    typed = {
+        b.atom.args[0].name
+        for b in a.static
+        if isinstance(b, Lit) and b.sign != NOT and len(b.atom.args) == 1
+        if isinstance(b.atom.args[0], Var)
+    }
+    bound = typed | {v for p in a.pre for v in p.vars()}
+    return [p for p in a.params if p not in bound]
+
+
+def domain_asp(source: PddlSource) -> str:
+    """The encoding of ``source``'s actions (no instance: see :func:`problem_asp`)."""
+    d = source.domain
+    fluents = {f.name for f in d.fluents}
+    lines = [
+        f"% The PDDL domain {source.pddl.name} ({d.files[0]}) in macrogen's internal form.",
+        "#const timemax = 10.",
+        "time(0..timemax).",
+        "",
+    ]
+    for st in d.statements:
+        lines.append(st.text)
+    if d.statements:
+        lines.append("")
+    deletes: dict[str, list[str]] = {}
+    for a in d.actions:
+        body = [f"object({p})" for p in _untyped(a)]
+        body += [_lit(b, fluents) for b in a.static]
+        body += [_atom(p, "T") for p in a.pre]
+        body += [f"not {_atom(p, 'T')}" for p in a.pre_neg]
+        body += ["time(T)", "T < timemax"]
+        lines.append(f"{{ {_head(a)} }} :- {', '.join(body)}.")
+        for e in (*a.add, *a.conditional):
+            lines.append(f"{_atom(e.atom, 'T+1')} :- {', '.join(_effect_body(a, e, fluents))}.")
+        for e in a.delete:
+            head = f"del_{e.atom.pred.lower()}({','.join([*map(_term, e.atom.args), 'T'])})"
+            deletes.setdefault(e.atom.pred, []).append(
+                f"{head} :- {', '.join(_effect_body(a, e, fluents))}."
+            )
+        lines.append("")
+    for f in d.fluents:
+        n = f.arity - 1
+        vs = [f"V{i + 1}" for i in range(n)]
+        frame = f"{_atom(Atom(f.name, tuple(Var(v) for v in vs)), 'T+1')} :- "
+        frame += f"{_atom(Atom(f.name, tuple(Var(v) for v in vs)), 'T')}, time(T), T < timemax"
+        if f.name in deletes:
+            lines.extend(deletes[f.name])
+            frame += f", not del_{f.name.lower()}({','.join([*vs, 'T'])})"
+        lines.append(frame + ".")
+    lines.append("")
+    choices = "; ".join(f"{_atom(Atom(a.name, (Var('_'),) * a.arity), 'T')}" for a in d.actions)
+    lines.append(f":- time(T), T < timemax, 2 {{ {choices} }}.")
+    return "\n".join(lines) + "\n"
+
+
+def _effect_body(a: ActionSchema, e: Effect, fluents: set[str]) -> list[str]:
+    body = [_head(a)] + [_lit(c, fluents) for c in e.condition]
+    local = {v for v in e.atom.vars() if v not in a.params}
+    bound = {
+        v for c in e.condition if isinstance(c, Lit) and c.sign != NOT for v in c.vars()
+    } | set(a.params)
+    body += [f"object({v})" for v in sorted(local - bound)]
+    return [*body, "T < timemax"]
+
+
+def problem_asp(source: PddlSource, path: str) -> str:
+    """The facts of the PDDL problem ``path`` over ``source``'s domain: objects with their
+    types, the initial state at time 0, the goal as constraints at ``timemax``."""
+    text = read_text(path, "PDDL problem")
+    problem: Problem = parse_guarded(ProblemParser(), text, path)
+    where = SourceLocation(path, 1, 1)
+    d = source.domain
+    fluents = {f.name for f in d.fluents}
+    lines = [f"% The PDDL problem {problem.name} ({path})."]
+    objects = [*source.pddl.constants, *problem.objects]
+    for o in sorted(objects, key=lambda c: str(c.name)):
+        name = str(o.name).lower()
+        lines.append(f"object({name}).")
+        for t in sorted(str(t) for t in o.type_tags):
+            if t != "object":
+                lines.append(f"{internal_name(t).lower()}({name}).")
+    for f in sorted(problem.init, key=str):
+        if not isinstance(f, Predicate):
+            raise InputError(f"the initial fact '{f}' is not read (atoms are)", where)
+        a = _ground(f, where)
+        lines.append(f"{_atom(a, '0' if a.pred in fluents else None)}.")
+    for g in _conjuncts(problem.goal, where):
+        if isinstance(g, Predicate):
+            a = _ground(g, where)
+            lines.append(f":- not {_atom(a, 'timemax' if a.pred in fluents else None)}.")
+        elif isinstance(g, Not) and isinstance(g.argument, Predicate):
+            a = _ground(g.argument, where)
+            lines.append(f":- {_atom(a, 'timemax' if a.pred in fluents else None)}.")
+        else:
+            raise InputError(f"the goal '{g}' is not read (a conjunction of literals is)", where)
+    return "\n".join(lines) + "\n"
+
+
+def _ground(p: Predicate, where: SourceLocation) -> Atom:
+    return Atom(internal_name(str(p.name)), tuple(Sym(str(t.name)) for t in p.terms))
+
+
+def _conjuncts(f: object, where: SourceLocation) -> Iterable[object]:
+    if isinstance(f, And):
+        for x in f.operands:
+            yield from _conjuncts(x, where)
+    elif isinstance(f, EqualTo):
+        raise InputError("an equality in a goal is not read", where)
+    elif f is not None:
+        yield f
