@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
@@ -17,7 +18,7 @@ from macrogen.errors import InputError
 from macrogen.model import NOT, Atom, Cmp, Effect, Lit, Sym, Var
 from macrogen.parse import read_domain_text
 from macrogen.pddl import asp_outputs, load_pddl_domain, read_pddl_text
-from macrogen.pddl.asp import domain_asp
+from macrogen.pddl.asp import domain_asp, problem_asp
 from macrogen.pddl.writer import macro_domain_text, schemas_domain_text
 from macrogen.spec import parse_spec
 
@@ -425,3 +426,25 @@ def test_to_asp_briefcase_conditional_effects(tmp_path: Path) -> None:
     assert (_solvable(plain, 2), _solvable(plain, 3)) == (False, True)
     # go_out = move ; take_out: the last two steps in one
     assert (_solvable(encoding + facts, 1), _solvable(encoding + facts, 2)) == (False, True)
+
+
+def test_to_asp_blocks_sussman() -> None:
+    facts = problem_asp(load_pddl_domain(BLOCKS), str(DATA / "blocks-sussman.pddl"))
+    plain = domain_asp(load_pddl_domain(BLOCKS)) + facts
+    assert (_solvable(plain, 5), _solvable(plain, 6)) == (False, True)
+
+
+def test_macrogen_plan_on_the_translation(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """macrogen's planner on the translated gripper: optimal 4 steps with pick_move, whose
+    expansion (5 simple steps) replays on the simple actions."""
+    out = tmp_path / "g.lp"
+    problem = str(DATA / "gripper-2balls.pddl")
+    spec = str(DATA / "gripper.macros")
+    assert run(capsys, "compose", GRIPPER, spec, "--out", str(out), "--problem", problem)[0] == 0
+    code, text, _ = run(capsys, "plan", str(out), str(tmp_path / "gripper-2balls.lp"), "--json")
+    data = json.loads(text)
+    assert code == 0 and data["optimal"] and data["length"] == 4
+    assert data["stats"]["expansion_replayed"] and data["stats"]["expanded_length"] == 5
+    assert [s["action"] for s in data["plan"]].count("pick_move") == 1
