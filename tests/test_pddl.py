@@ -448,3 +448,22 @@ def test_macrogen_plan_on_the_translation(
     assert code == 0 and data["optimal"] and data["length"] == 4
     assert data["stats"]["expansion_replayed"] and data["stats"]["expanded_length"] == 5
     assert [s["action"] for s in data["plan"]].count("pick_move") == 1
+
+
+def test_variable_t_is_not_the_time_step() -> None:
+    text = """(define (domain d) (:requirements :strips)
+      (:predicates (at ?a ?b))
+      (:action go :parameters (?t ?t2) :precondition (at ?t ?t2) :effect (not (at ?t ?t2))))"""
+    source = read_pddl_text(text, "d.pddl")
+    go = source.domain.actions[0]
+    assert go.params == ("Tt", "Tt2")
+    again = read_pddl_text(schemas_domain_text(source, source.domain.actions), "again.pddl")
+    assert again.domain.actions == source.domain.actions
+
+
+def test_to_asp_refuses_its_own_names() -> None:
+    text = """(define (domain d) (:requirements :strips)
+      (:predicates (time ?a) (p ?a))
+      (:action go :parameters (?a) :precondition (time ?a) :effect (p ?a)))"""
+    with pytest.raises(InputError, match="'time' is one the ASP translation uses"):
+        domain_asp(read_pddl_text(text, "d.pddl"))

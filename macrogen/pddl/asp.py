@@ -69,6 +69,14 @@ def domain_asp(source: PddlSource) -> str:
     """The encoding of ``source``'s actions (no instance: see :func:`problem_asp`)."""
     d = source.domain
     fluents = {f.name for f in d.fluents}
+    names = {s.name.lower() for s in (*d.fluents, *d.statics)} | {a.name for a in d.actions}
+    for n in sorted(names):
+        if n in ("time", "object", "timemax") or n in {f"del_{f}" for f in fluents}:
+            raise InputError(
+                f"the name '{source.names.get(n, n)}' is one the ASP translation uses itself "
+                "(time, object, timemax, del_FLUENT): rename it",
+                d.actions[0].location if d.actions else None,
+            )
     lines = [
         f"% The PDDL domain {source.pddl.name} ({d.files[0]}) in macrogen's internal form.",
         "#const timemax = 10.",
@@ -96,8 +104,8 @@ def domain_asp(source: PddlSource) -> str:
             )
         lines.append("")
     for f in d.fluents:
-        n = f.arity - 1
-        vs = [f"V{i + 1}" for i in range(n)]
+        k = f.arity - 1
+        vs = [f"V{i + 1}" for i in range(k)]
         frame = f"{_atom(Atom(f.name, tuple(Var(v) for v in vs)), 'T+1')} :- "
         frame += f"{_atom(Atom(f.name, tuple(Var(v) for v in vs)), 'T')}, time(T), T < timemax"
         if f.name in deletes:

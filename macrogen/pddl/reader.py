@@ -108,8 +108,11 @@ def internal_name(name: str) -> str:
 
 
 def internal_var(name: str) -> str:
+    """``?from`` is ``From``; ``?t`` (``?t2``) is ``Tt`` (``Tt2``): ``T`` is the time step of
+    the internal form, and the composer makes fresh variables from a name's letters."""
     n = internal_name(name)
-    return n[:1].upper() + n[1:]
+    n = n[:1].upper() + n[1:]
+    return "Tt" + n[1:] if n.rstrip("_0123456789") == "T" else n
 
 
 def load_pddl_domain(path: str) -> PddlSource:
