@@ -183,6 +183,12 @@ HEAD = "(define (domain d)\n"
             "unexpected ':effekt'",
         ),
         ("(define (problem p) (:domain d))", "1:1", "not a PDDL domain (a problem file?)"),
+        (
+            HEAD + " (:predicates (p ?x))\n (:action a :parameters (?x ?y)\n"
+            "  :precondition (and (p ?x) (not (= ?x ?y))) :effect (p ?y)))",
+            "4:34",
+            "this needs :equality: declare it in (:requirements ...)",
+        ),
     ],
 )
 def test_refusals(

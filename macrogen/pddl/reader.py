@@ -123,7 +123,7 @@ def load_pddl_domain(path: str) -> PddlSource:
 def read_pddl_text(text: str, file: str = "<domain.pddl>") -> PddlSource:
     tree = read_sexps(text, file)
     define = _check_structure(tree, file)
-    parsed = _parse(text, file)
+    parsed = _parse(text, file, define)
     return _Reader(parsed, define, file).run()
 
 
@@ -221,9 +221,42 @@ def _check_variables(action: SList) -> None:
             walk(items[i + 1], scope)
 
 
-def _parse(text: str, file: str) -> PddlDomain:
-    result: PddlDomain = parse_guarded(DomainParser(), text, file)
+def _parse(text: str, file: str, define: SList) -> PddlDomain:
+    try:
+        result: PddlDomain = parse_guarded(DomainParser(), text, file)
+    except InputError as e:
+        missing = _missing_requirement(e.message)
+        if missing is None:
+            raise
+        raise InputError(
+            f"this needs {missing}: declare it in (:requirements ...)",
+            _first_use(define, missing) or e.location,
+        ) from None
     return result
+
+
+# what uses a requirement, to place the pddl package's "missing requirement" errors
+_USES = {
+    ":equality": ("=",),
+    ":negative-preconditions": ("not",),
+    ":conditional-effects": ("when", "forall"),
+    ":typing": (":types",),
+}
+
+
+def _missing_requirement(message: str) -> str | None:
+    for r in _USES:
+        if f"{r} not found" in message:
+            return r
+    return None
+
+
+def _first_use(define: SList, requirement: str) -> SourceLocation | None:
+    heads = _USES[requirement]
+    for sub in define.walk():
+        if sub.head in heads:
+            return sub.location
+    return None
 
 
 def parse_guarded(parser: Any, text: str, file: str) -> Any:
