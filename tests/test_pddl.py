@@ -473,3 +473,16 @@ def test_to_asp_refuses_its_own_names() -> None:
       (:action go :parameters (?a) :precondition (time ?a) :effect (p ?a)))"""
     with pytest.raises(InputError, match="'time' is one the ASP translation uses"):
         domain_asp(read_pddl_text(text, "d.pddl"))
+
+
+def test_macro_with_a_constant_argument(tmp_path: Path) -> None:
+    """A step bound to the domain's constant home: its type condition place(home) is met by
+    the constant's declared type and is not written as a predicate."""
+    source = load_pddl_domain(BRIEFCASE)
+    comps = compose_all(source.domain, parse_spec("macro home_lock = move(F,home) ; lock.", "h"))
+    m = read_pddl_text(macro_domain_text(source, comps), "m.pddl").domain.action("home_lock")
+    assert m is not None
+    assert m.params == ("F",)
+    assert {str(b) for b in m.static} == {"place(F)", "F != home"}
+    assert {str(e) for e in m.add} == {"at(case,home)", "locked"}
+    assert {str(e) for e in m.conditional} == {"at(X_s1,home) : portable(X_s1), in(X_s1)"}

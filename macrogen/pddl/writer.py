@@ -59,6 +59,19 @@ class _Writer:
     def atom(self, a: Atom) -> Predicate:
         return Predicate(self.pname(a.pred), *(self.term(x) for x in a.args))
 
+    def constant_typed(self, b: BodyLit) -> bool:
+        """``b`` is a type condition on a constant (a step bound to ``home``: ``place(home)``)
+        that the constant's declared type meets; one it does not meet is refused."""
+        if not (isinstance(b, Lit) and b.atom.pred in self.types and len(b.atom.args) == 1):
+            return False
+        (c,) = b.atom.args
+        if not isinstance(c, Sym) or c.name not in self.constants:
+            return False
+        tags = [str(t).replace("-", "_") for t in self.constants[c.name].type_tags] or ["object"]
+        if b.sign == POS and any(b.atom.pred in self.ancestors(t) for t in tags):
+            return True
+        raise self.refuse(f"the constant {c.name} is not of the type {b.atom.pred}")
+
     def lit(self, b: BodyLit) -> Formula:
         if isinstance(b, Lit) and b.sign in (POS, NOT) and not b.atom.neg:
             p = self.atom(b.atom)
@@ -110,7 +123,8 @@ class _Writer:
                 if v.name in local:
                     types.setdefault(v.name, []).append(c.atom.pred)
                     continue
-            cond.append(self.lit(c))
+            if not self.constant_typed(c):
+                cond.append(self.lit(c))
         if cond:
             self.used.add(Requirements.CONDITIONAL_EFFECTS)
             body = When(cond[0] if len(cond) == 1 else And(*cond), body)
@@ -134,7 +148,8 @@ class _Writer:
                 if v.name in s.params:
                     seen.setdefault(v.name, []).append(b.atom.pred)
                     continue
-            pre.append(self.lit(b))
+            if not self.constant_typed(b):
+                pre.append(self.lit(b))
         types = {v: [self.most_specific(v, ts)] for v, ts in seen.items()}
         pre.extend(self.atom(a) for a in s.pre)
         if s.pre_neg:
