@@ -486,3 +486,20 @@ def test_macro_with_a_constant_argument(tmp_path: Path) -> None:
     assert {str(b) for b in m.static} == {"place(F)", "F != home"}
     assert {str(e) for e in m.add} == {"at(case,home)", "locked"}
     assert {str(e) for e in m.conditional} == {"at(X_s1,home) : portable(X_s1), in(X_s1)"}
+
+
+def test_written_macro_domain_plans_at_the_optimal_length(tmp_path: Path) -> None:
+    """The PDDL macro domain, read back and translated (the macro as a PDDL action, not as the
+    ASP emitter writes it), plans gripper in 4 steps (see above) and the Sussman anomaly in 5:
+    unstack ; put_down moves C in one step, A and B still need two each (no macro stacks)."""
+    for domain, spec, problem, lengths in (
+        (GRIPPER, "macro pick_move = pick ; move.", "gripper-2balls.pddl", (3, 4)),
+        (BLOCKS, "macro clear_it = unstack ; put_down.", "blocks-sussman.pddl", (4, 5)),
+    ):
+        source = load_pddl_domain(domain)
+        comps = compose_all(source.domain, parse_spec(spec, "s.macros"))
+        written = tmp_path / "m.pddl"
+        written.write_text(macro_domain_text(source, comps))
+        back = load_pddl_domain(str(written))
+        program = domain_asp(back) + problem_asp(back, str(DATA / problem))
+        assert (_solvable(program, lengths[0]), _solvable(program, lengths[1])) == (False, True)
