@@ -8,6 +8,7 @@ import sys
 from macrogen.commands._limits import refuse_wrapped_integers
 from macrogen.describe import action_text
 from macrogen.fileio import Named, refuse_duplicates, refuse_overwriting, write_atomic
+from macrogen.pddl import is_pddl, pddl_outputs
 from macrogen.pipeline import compile_macros
 
 
@@ -26,6 +27,17 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--only-macros", action="store_true", help="drop the simple actions")
     p.add_argument("--incremental", action="store_true", help="clingo's multi-shot form")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    p.add_argument(
+        "--to",
+        choices=["pddl", "asp"],
+        help="for a PDDL base: write PDDL (default for OUT.pddl) or an ASP encoding (docs/pddl.md)",
+    )
+    p.add_argument(
+        "--problem",
+        action="append",
+        metavar="PROBLEM.pddl",
+        help="with --to asp: also write the problem's facts beside OUT as PROBLEM.lp",
+    )
     p.set_defaults(run=run)
 
 
@@ -34,10 +46,18 @@ def run(args: argparse.Namespace) -> int:
     inputs.append(Named.of("the macro specification", args.spec))
     refuse_duplicates(inputs)
     refuse_overwriting([Named.of("--out", args.out)], inputs)
-    refuse_wrapped_integers(args.base)
+    if not is_pddl(args.base):
+        refuse_wrapped_integers(args.base)
     compiled = compile_macros(args.base, args.spec)
-    text = compiled.text(only_macros=args.only_macros, incremental=args.incremental, name=args.out)
-    write_atomic(args.out, text)
+    if is_pddl(args.base) or is_pddl(args.out):  # PDDL in, PDDL or ASP out (docs/pddl.md)
+        outputs = pddl_outputs(args, compiled.compositions)
+    else:
+        text = compiled.text(
+            only_macros=args.only_macros, incremental=args.incremental, name=args.out
+        )
+        outputs = [(args.out, text)]
+    for path, text in outputs:
+        write_atomic(path, text)
     if not args.quiet:
         for c in compiled.compositions:
             sys.stdout.write(c.macro.spec_text() + "\n")

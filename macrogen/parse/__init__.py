@@ -72,6 +72,10 @@ def load_domain(paths: str | Sequence[str], dialects: Collection[str] | None = N
     """Read encoding files into a :class:`Domain`; ``dialects`` restricts the conventions
     tried (:mod:`macrogen.parse.dialects`; all by default, none for ``[]``)."""
     files = [paths] if isinstance(paths, str) else list(paths)
+    if any(f.lower().endswith(".pddl") for f in files):  # PDDL: one more front end
+        from macrogen.pddl import load_pddl_files
+
+        return load_pddl_files(files)
     parsed = parse_program(files)
     domain = read_domain(parsed, files, dialects)
     check_safety(parsed)  # after the reader, whose messages say more about what it cannot read
