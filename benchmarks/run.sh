@@ -16,7 +16,7 @@ B=encodings/base
 G=encodings/generated
 
 bench() {  # bench DB MODE "PLAN ARGS" ENCODINGS INSTANCES
-  "$M" bench --db "$1" --mode "$2" --plan-args "$3" --encodings "$4" --instances "$5" \
+  "$M" bench --db "$1" --mode "$2" --plan-args="$3" --encodings "$4" --instances "$5" \
     --timeout "$TIMEOUT" --memory-limit "$MEM" --jobs "$JOBS" --no-progress
 }
 
@@ -27,21 +27,21 @@ planner() {
   "$M" generate --model simple --links 12 --angles 4,6 --per-class 10 --seed 2026 --out $INST/planner-std
   local best=$B/saes.lp+$B/saes_symmetry.lp+$B/saes_bound.lp
   # the published procedure, incremental solving, and the best combination, side by side
-  bench $db restart "" "saes-restart=$B/saes.lp" $INST/planner-ext
-  bench $db incremental "" "saes-incremental=$B/saes.lp" $INST/planner-ext
+  bench $db restart "--plain" "saes-restart=$B/saes.lp" $INST/planner-ext
+  bench $db incremental "--plain" "saes-incremental=$B/saes.lp" $INST/planner-ext
   bench $db incremental "--start-horizon auto" "saes-best=$best" $INST/planner-ext
-  bench $db incremental "--satisficing --start-horizon auto" "saes-satisficing=$B/saes.lp" $INST/planner-ext
+  bench $db incremental "--satisficing --start-horizon auto --knowledge none" "saes-satisficing=$B/saes.lp" $INST/planner-ext
   bench $db incremental "--satisficing --start-horizon auto" "saes-satisficing-best=$best" $INST/planner-ext
   # each lever alone (and all together with two threads), on 5 and 6 links at 4 angles
   mkdir -p $INST/planner-levers
   cp -r $INST/planner-ext/5_4 $INST/planner-ext/6_4 $INST/planner-levers/
-  bench $db incremental "--start-horizon auto" "lever-lower-bound=$B/saes.lp" $INST/planner-levers
-  bench $db incremental "" "lever-symmetry=$B/saes.lp+$B/saes_symmetry.lp" $INST/planner-levers
-  bench $db incremental "" "lever-bound-constraints=$B/saes.lp+$B/saes_bound.lp" $INST/planner-levers
+  bench $db incremental "--start-horizon auto --knowledge none" "lever-lower-bound=$B/saes.lp" $INST/planner-levers
+  bench $db incremental "--plain" "lever-symmetry=$B/saes.lp+$B/saes_symmetry.lp" $INST/planner-levers
+  bench $db incremental "--plain" "lever-bound-constraints=$B/saes.lp+$B/saes_bound.lp" $INST/planner-levers
   bench $db incremental "--start-horizon auto --threads 2 --config many" "lever-all-2-threads=$best" $INST/planner-levers
   # Standard on 12 links
-  bench $db restart "" "standard-restart=$B/standard.lp" $INST/planner-std
-  bench $db incremental "" "standard-incremental=$B/standard.lp" $INST/planner-std
+  bench $db restart "--plain" "standard-restart=$B/standard.lp" $INST/planner-std
+  bench $db incremental "--plain" "standard-incremental=$B/standard.lp" $INST/planner-std
   bench $db incremental "--start-horizon auto" "standard-best=$B/standard.lp+$B/standard_bound.lp" $INST/planner-std
   "$M" report --db $db --format markdown --output $OUT/planner-report.md --plot $OUT/planner-cactus.png --log-y
 }
@@ -50,9 +50,9 @@ macros() {
   local db=$OUT/macros.sqlite
   "$M" generate --model extended --links 4,5,6,7,8 --angles 4,6 --per-class 5 --seed 2027 --out $INST/macros-ext
   # plain encodings, incremental planner from horizon 0
-  bench $db incremental "" "saes=$B/saes.lp" $INST/macros-ext
-  bench $db incremental "" "maes=$G/maes.lp" $INST/macros-ext
-  bench $db incremental "" "maes-only=$G/maes_only.lp" $INST/macros-ext
+  bench $db incremental "--plain" "saes=$B/saes.lp" $INST/macros-ext
+  bench $db incremental "--plain" "maes=$G/maes.lp" $INST/macros-ext
+  bench $db incremental "--plain" "maes-only=$G/maes_only.lp" $INST/macros-ext
   # with the planner's knowledge: symmetry breaking, bound on the steps left, lower-bound start
   bench $db incremental "--start-horizon auto" "saes-best=$B/saes.lp+$B/saes_symmetry.lp+$B/saes_bound.lp" $INST/macros-ext
   bench $db incremental "--start-horizon auto --const setup=1" "maes-best=$G/maes_symmetry.lp+$B/saes_bound.lp" $INST/macros-ext
@@ -69,8 +69,8 @@ study() {
   "$M" generate --model extended --links 4,5,6,7,8,10,11,12 --angles 4,6 --per-class 2 --seed 2028 --out $INST/study-ext
   "$M" generate --model simple --links 4,5,6,7,8,10,11,12 --angles 4,6 --per-class 2 --seed 2028 --out $INST/study-std
   # the study's procedure (restart from horizon 0) on the shipped encodings
-  bench $db restart "" "Standard=$B/standard.lp" $INST/study-std
-  bench $db restart "" "SAES=$B/saes.lp,MAES=$G/maes.lp,MAES-only=$G/maes_only.lp" $INST/study-ext
+  bench $db restart "--plain" "Standard=$B/standard.lp" $INST/study-std
+  bench $db restart "--plain" "SAES=$B/saes.lp,MAES=$G/maes.lp,MAES-only=$G/maes_only.lp" $INST/study-ext
   # and this project's planner with its knowledge files (docs/domain.md, "Planner knowledge")
   bench $db incremental "--start-horizon auto" "Standard-best=$B/standard.lp+$B/standard_bound.lp" $INST/study-std
   bench $db incremental "--start-horizon auto" "SAES-best=$B/saes.lp+$B/saes_symmetry.lp+$B/saes_bound.lp" $INST/study-ext

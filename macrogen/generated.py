@@ -1,4 +1,5 @@
-"""The encodings committed under ``encodings/generated/``, made from the shipped sources.
+"""The encodings committed under ``encodings/generated/``, made from the shipped sources, and
+the copies of the shipped models and knowledge files in ``macrogen/data/knowledge/``.
 
 ``generated_files(root)`` computes every file; ``macrogen regenerate`` writes them and
 ``macrogen regenerate --check`` (run by the tests, so by CI) fails when a committed one is
@@ -36,6 +37,16 @@ MACRO_SETS = (
     ),
 )
 OUT = "encodings/generated"
+# The shipped models and their knowledge files, copied byte for byte into the package data, where
+# the planner finds them when installed (macrogen.plan.knowledge).
+KNOWLEDGE = (
+    "saes.lp",
+    "saes_symmetry.lp",
+    "saes_bound.lp",
+    "standard.lp",
+    "standard_bound.lp",
+)
+KNOWLEDGE_OUT = "macrogen/data/knowledge"
 
 
 def _read(root: Path, rel: str) -> str:
@@ -55,6 +66,8 @@ def generated_files(root: str | Path = ".") -> dict[str, str]:
             "check(t)).\n% Do not edit: run `make generated`."
         )
         out[f"{OUT}/{stem}.incremental.lp"] = to_multishot(parsed, analyse(parsed)).text(header)
+    for name in KNOWLEDGE:
+        out[f"{KNOWLEDGE_OUT}/{name}"] = _read(root, f"encodings/base/{name}")
     for bases, spec_file, stem, variants in MACRO_SETS:
         texts = {b: _read(root, b) for b in bases}
         domain = read_domain(parse_sources(list(texts.items())), list(bases))

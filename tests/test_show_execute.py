@@ -191,8 +191,9 @@ def test_execute_command_reports_actions_faults_and_replans(
     first = out.splitlines()[0]
     assert status == 0 and first.startswith(f"goal reached: {len(data['executed'])} actions")
     assert "fault (" in out and "re-plan: solved" in out
-    status, _, err = run([*argv, "--max-horizon", "1"], capsys)
-    assert status == 2 and "the maximum horizon 1 is below the start horizon" in err
+    # the lower bound is above the maximum horizon: no plan up to it, refuted by the bound
+    status, out, _ = run([*argv, "--max-horizon", "1"], capsys)
+    assert status == 1 and "no plan up to the maximum horizon" in out
 
 
 class Blocked(SimulatedWorld):

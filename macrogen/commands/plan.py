@@ -32,9 +32,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--max-horizon", type=int, default=None, metavar="H")
     p.add_argument(
         "--start-horizon",
-        default="0",
+        default=None,
         metavar="N|auto",
-        help="first horizon tried; 'auto' asks the domain for an admissible lower bound",
+        help="first horizon tried; 'auto' (the default) asks the domain for an admissible "
+        "lower bound, 0 where no domain plugin knows the instance",
+    )
+    p.add_argument(
+        "--knowledge",
+        choices=("auto", "none"),
+        default="auto",
+        help="'auto' (the default): when the encoding is one of the shipped models (by its "
+        "content, not its name) and nothing else is loaded with it, load its knowledge files "
+        "(symmetry breaking, a bound on the steps left); 'none': never",
+    )
+    p.add_argument(
+        "--plain",
+        action="store_true",
+        help="the plain procedure: no knowledge files and start at horizon 0 (the study's, "
+        "with --mode restart)",
     )
     p.add_argument(
         "--satisficing",
@@ -98,6 +113,14 @@ def _checked(instances: list[str]) -> list[tuple[str, DomainPlugin]]:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.plain and args.start_horizon not in (None, "0"):
+        raise InputError(
+            f"--plain starts at horizon 0, not at --start-horizon {args.start_horizon}"
+        )
+    if args.plain and args.knowledge != "auto":
+        raise InputError("--plain already loads no knowledge files: leave --knowledge out")
+    start = "0" if args.plain else (args.start_horizon or "auto")
+    knowledge = not args.plain and args.knowledge == "auto"
     known = _checked(args.instance)
     if args.show:
         if not known:
@@ -111,12 +134,13 @@ def run(args: argparse.Namespace) -> int:
         mode=args.mode,
         timeout=args.timeout,
         max_horizon=args.max_horizon,
-        start_horizon=_start(args.start_horizon),
+        start_horizon=_start(start),
         satisficing=args.satisficing,
         threads=args.threads,
         configuration=args.config,
         constants=_constants(args.const),
         lower_bound=lower_bound if known else None,
+        knowledge=knowledge,
     )
     if args.show and result.solved:
         _show(result, *known[0], args.show)
@@ -146,14 +170,17 @@ def render(result: Plan) -> str:
         f"{s['total_s']:.2f} s (ground {s['ground_s']:.2f} s, solve {s['solve_s']:.2f} s), "
         f"{s['horizons']} horizon{'s' if s['horizons'] != 1 else ''} tried, {s['mode']}"
     )
+    head = _knowledge_line(s.get("knowledge") or {})
     if result.status == "no_plan":
-        return f"no plan up to the maximum horizon: {timing}\n"
+        below = "" if result.lower_bound is None else f", lower bound {result.lower_bound}"
+        return f"{head}no plan up to the maximum horizon: {timing}{below}\n"
     if result.status == "timeout":
-        return f"time out before a plan was found: {timing}\n"
+        return f"{head}time out before a plan was found: {timing}\n"
     kind = "optimal plan" if result.optimal else "plan"
     lines = [f"{kind} of {result.length} steps: {timing}"]
     if result.lower_bound is not None:
         lines[0] += f", lower bound {result.lower_bound}"
+    lines[0] += f", start {s['start_horizon']}"
     width = len(str(max((st.step for st in result.steps), default=0)))
     for st in result.steps:
         line = f"  {st.step:>{width}}  {st}"
@@ -161,4 +188,14 @@ def render(result: Plan) -> str:
             inner = " ; ".join(f"{a}({','.join(str(x) for x in xs)})" for a, xs in st.expands_to)
             line += f"  =  {inner}"
         lines.append(line)
-    return "\n".join(lines) + "\n"
+    return head + "\n".join(lines) + "\n"
+
+
+def _knowledge_line(k: dict[str, object]) -> str:
+    """What the planner loaded besides the encoding, when it recognised a shipped model."""
+    added = k.get("added")
+    if added and isinstance(added, list):
+        return f"knowledge files added: {', '.join(map(str, added))} ({k['reason']})\n"
+    if k.get("model"):
+        return f"knowledge files: {k['reason']}\n"
+    return ""

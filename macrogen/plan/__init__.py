@@ -29,6 +29,7 @@ from macrogen.asp.solving import Deadline, Expired, clingo_error
 from macrogen.errors import InputError
 from macrogen.memory import peak_rss_kib
 from macrogen.plan.engines import Incremental, Restart
+from macrogen.plan.knowledge import Knowledge, select
 from macrogen.plan.program import Program, load_program
 from macrogen.plan.reading import compress, read_plan
 from macrogen.plan.replay import replay, replay_expansion
@@ -73,11 +74,14 @@ def plan(
     program: Program | None = None,
     dialects: Sequence[str] | None = None,
     lower_bound: LowerBound | None = None,
+    knowledge: bool = False,
 ) -> Plan:
     """Plan with ``encoding`` (one file or several) on ``instance`` (one or several files).
 
     ``lower_bound`` gives the bound that ``start_horizon="auto"`` starts from (and that the
-    plan reports); without it there is none and "auto" starts at 0."""
+    plan reports); without it there is none and "auto" starts at 0. ``knowledge`` loads the
+    knowledge files of a shipped model beside an encoding that is one (:mod:`.knowledge`);
+    ``stats["knowledge"]`` says which were added and why."""
     if mode not in MODES:
         raise InputError(f"unknown mode '{mode}' (expected one of {', '.join(MODES)})")
     if threads < 1:
@@ -85,14 +89,20 @@ def plan(
     if timeout is not None and not timeout > 0:
         raise InputError(f"the timeout must be positive, not {timeout:g}")
     deadline = Deadline(timeout)
+    known = _knowledge(encoding, constants) if knowledge and program is None else None
+    if known is not None and known.files:
+        encoding = [*_files(encoding), *known.files]
     prog = program or load_program(encoding, instance, dialects)
     lower = _lower_bound(prog, lower_bound)  # reported whatever the start: how far off
     start, bound = _horizons(prog, start_horizon, max_horizon, lower)
     options = _options(prog, threads, configuration, constants)
     try:
-        engine = (Incremental if mode == "incremental" else Restart)(prog, options, deadline)
-        search = _satisficing if satisficing else optimal
-        found = search(engine, start, bound, deadline)
+        if bound < start:  # an admissible lower bound above the maximum: no plan up to it
+            found = Found("unsat")
+        else:
+            engine = (Incremental if mode == "incremental" else Restart)(prog, options, deadline)
+            search = _satisficing if satisficing else optimal
+            found = search(engine, start, bound, deadline)
     except Expired:
         found = Found("timeout")
     stats: dict[str, Any] = {
@@ -103,6 +113,11 @@ def plan(
         "mode": mode,
         "start_horizon": start,
         "dialects": list(prog.convention.names),
+        "knowledge": (
+            known.to_json()
+            if known is not None
+            else {"model": None, "added": [], "reason": "none added: not asked for"}
+        ),
     }
     if found.status != "sat":
         status = PlanStatus.TIMEOUT if found.status == "timeout" else PlanStatus.NO_PLAN
@@ -110,10 +125,10 @@ def plan(
     h = found.horizon
     assert h is not None
     steps = read_plan(prog, found.atoms, h)
-    constants = [o for i, o in enumerate(options) if i and options[i - 1] == "-c"]
-    constants = [x for c in constants for x in ("-c", c)]
-    replay(prog, _atoms_of(prog, found, h), h, constants)
-    stats["expansion_replayed"] = bool(prog.macros) and replay_expansion(prog, steps, constants)
+    values = [o for i, o in enumerate(options) if i and options[i - 1] == "-c"]
+    set_constants = [x for c in values for x in ("-c", c)]
+    replay(prog, _atoms_of(prog, found, h), h, set_constants)
+    stats["expansion_replayed"] = bool(prog.macros) and replay_expansion(prog, steps, set_constants)
     if satisficing:
         steps = compress(steps)
     length = len({s.step for s in steps})
@@ -124,6 +139,16 @@ def plan(
     return Plan(
         PlanStatus.SOLVED, optimal_, length, tuple(steps), _finish(stats, deadline), lower, h
     )
+
+
+def _files(paths: str | Path | Sequence[str | Path]) -> list[str | Path]:
+    return [paths] if isinstance(paths, str | Path) else list(paths)
+
+
+def _knowledge(
+    encoding: str | Path | Sequence[str | Path], constants: dict[str, str] | None
+) -> Knowledge:
+    return select(_files(encoding), list(constants or {}))
 
 
 def _satisficing(engine: Any, start: int, bound: int, deadline: Deadline) -> Found:
@@ -151,7 +176,7 @@ def _horizons(
         bound = ms.imax
     if bound is None:
         bound = DEFAULT_BOUND
-    if bound < start:
+    if bound < start and not (start_horizon == "auto" and start == lower):
         raise InputError(f"the maximum horizon {bound} is below the start horizon {start}")
     if ms is not None and ms.istop not in (None, "SAT"):
         raise InputError(

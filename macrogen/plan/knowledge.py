@@ -1,0 +1,104 @@
+"""The planner's knowledge files for the shipped models, chosen by the encoding's content.
+
+In: the encoding files of a plan. Out: a :class:`Knowledge` (the files to load beside them,
+and why, or why none). The shipped models (``encodings/base/saes.lp`` and ``standard.lp``) come
+with knowledge files that keep every optimal plan length and cut the search: symmetry breaking
+(``saes_symmetry.lp``) and a bound on the steps left (``saes_bound.lp``,
+``standard_bound.lp``), see docs/domain.md, "Planner knowledge".
+
+An encoding is one of the shipped models when its statements, in clingo's normal form
+(comments, layout and order aside; ``#include``\\ d files read in), are exactly the model's. Its
+file name plays no part: a renamed copy is recognised, a model with one more condition is not
+(its knowledge files might cut its plans). Knowledge is added only to the model alone: with
+other files loaded beside it (``--add``), or a constant of a knowledge file set from outside
+(``--const setup=1``), none is added, since the files were written for the model as shipped.
+
+The copies used here are package data (``macrogen/data/knowledge/``), made from
+``encodings/base/`` by ``macrogen regenerate`` (and checked by ``--check``), so that the
+installed product needs no checkout.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Collection, Sequence
+from dataclasses import dataclass, field
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+__all__ = ["DATA", "MODELS", "Knowledge", "fingerprint", "select"]
+
+DATA = Path(__file__).resolve().parent.parent / "data" / "knowledge"
+"""Where the shipped models and their knowledge files are, as package data."""
+
+MODELS: dict[str, tuple[str, ...]] = {
+    "saes.lp": ("saes_symmetry.lp", "saes_bound.lp"),
+    "standard.lp": ("standard_bound.lp",),
+}
+"""Each shipped model (a file of :data:`DATA`) and its knowledge files, in loading order."""
+
+
+@dataclass(frozen=True)
+class Knowledge:
+    """The knowledge files chosen for an encoding: ``files`` (absolute paths; empty when none
+    applies), ``model`` (the shipped model recognised, or None) and ``reason`` (one line)."""
+
+    files: tuple[str, ...]
+    model: str | None
+    reason: str
+    names: tuple[str, ...] = field(default=())
+
+    def to_json(self) -> dict[str, Any]:
+        return {"model": self.model, "added": list(self.names), "reason": self.reason}
+
+
+def fingerprint(files: Sequence[str | Path]) -> str:
+    """A hash of the program's statements in clingo's normal form, as a sorted multiset."""
+    from macrogen.asp import parse_program
+
+    parsed = parse_program([str(f) for f in files])
+    texts = sorted(str(s) for f in parsed.files for s in parsed.raw.get(f, []))
+    return hashlib.sha256("\n".join(texts).encode("utf-8")).hexdigest()
+
+
+@cache
+def _shipped() -> dict[str, str]:
+    """Fingerprint -> name of each shipped model."""
+    return {fingerprint([DATA / name]): name for name in MODELS}
+
+
+def _constants(path: Path) -> set[str]:
+    from macrogen.asp import parse_program
+
+    parsed = parse_program([str(path)])
+    return {s.name for s in parsed.statements if s.kind == "const"}
+
+
+def select(encoding: Sequence[str | Path], constants: Collection[str] = ()) -> Knowledge:
+    """The knowledge files for ``encoding`` (the files loaded as the encoding) planned with
+    ``constants`` set from outside (their names)."""
+    if len(encoding) != 1:
+        return Knowledge((), None, "none added: other encoding files are loaded beside it")
+    if not DATA.is_dir():  # pragma: no cover - a broken installation
+        return Knowledge((), None, f"none added: the package data {DATA} is missing")
+    model = _shipped().get(fingerprint(encoding))
+    if model is None:
+        return Knowledge((), None, "none added: the encoding is not one of the shipped models")
+    names = MODELS[model]
+    paths = [DATA / n for n in names]
+    clash = sorted({c for p in paths for c in _constants(p)} & set(constants))
+    if clash:
+        return Knowledge(
+            (),
+            model,
+            f"none added: the encoding is the shipped {model}, but --const sets "
+            f"{', '.join(clash)}, a constant of its knowledge files",
+        )
+    return Knowledge(
+        tuple(str(p) for p in paths),
+        model,
+        f"the encoding is the shipped model {model}, recognised by its content; its knowledge "
+        "files keep every optimal plan length",
+        names,
+    )

@@ -1,0 +1,138 @@
+"""The default configuration of ``macrogen plan``: the shipped models recognised by content,
+their knowledge files added, the lower bound as start; optimal lengths checked against the
+domain's exact optimum (macrogen.domains.articulated), which shares no code with the planner."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from macrogen.cli import main
+from macrogen.domains import articulated as A
+from macrogen.plan.knowledge import DATA, MODELS, select
+
+ROOT = Path(__file__).resolve().parent.parent
+BASE = ROOT / "encodings/base"
+SAES, STANDARD = str(BASE / "saes.lp"), str(BASE / "standard.lp")
+
+
+def write(tmp_path: Path, inst: A.Instance, name: str) -> str:
+    path = tmp_path / name
+    path.write_text(A.write_instance(inst))
+    return str(path)
+
+
+def plan_json(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, dict]:  # type: ignore[type-arg]
+    capsys.readouterr()
+    code = main(["plan", *args, "--json"])
+    return code, json.loads(capsys.readouterr().out)
+
+
+def test_the_shipped_copies_are_the_checkout_s() -> None:
+    shipped = {p.name for p in DATA.iterdir()}
+    assert shipped == set(MODELS) | {n for names in MODELS.values() for n in names}
+    for name in shipped:
+        assert (DATA / name).read_bytes() == (BASE / name).read_bytes(), name
+
+
+@pytest.mark.parametrize(("links", "angles", "seed"), [(4, 4, 1), (5, 4, 2), (4, 6, 3), (6, 6, 4)])
+def test_the_default_is_optimal_with_the_saes_knowledge(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], links: int, angles: int, seed: int
+) -> None:
+    for k, (_, inst) in enumerate(A.generate("extended", [links], [angles], 2, seed)):
+        code, data = plan_json(
+            [SAES, write(tmp_path, inst, f"i{k}.lp"), "--timeout", "120"], capsys
+        )
+        stats = data["stats"]
+        assert code == 0 and data["optimal"]
+        assert data["length"] == A.extended_optimum(inst)
+        assert stats["knowledge"]["added"] == ["saes_symmetry.lp", "saes_bound.lp"]
+        assert stats["start_horizon"] == A.extended_lower_bound(inst) == data["lower_bound"]
+        assert A.validate_plan(inst, data["plan"]).ok
+
+
+def test_the_default_is_optimal_with_the_standard_knowledge(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    for k, (_, inst) in enumerate(A.generate("simple", [6, 9], [4, 6], 1, 7)):
+        code, data = plan_json([STANDARD, write(tmp_path, inst, f"i{k}.lp")], capsys)
+        assert code == 0 and data["optimal"]
+        assert data["length"] == A.simple_optimum(inst)
+        assert data["stats"]["knowledge"]["added"] == ["standard_bound.lp"]
+
+
+def test_a_copy_is_recognised_by_content_not_by_name(tmp_path: Path) -> None:
+    # another name, other comments and layout, the statements in another order
+    lines = Path(SAES).read_text().split("\n\n")
+    copy = tmp_path / "my_model.lp"
+    copy.write_text("% mine\n" + "\n\n".join(reversed(lines)).replace(":- ", ":-\n    "))
+    assert select([copy]).model == "saes.lp"
+    assert select([copy]).files == tuple(str(DATA / n) for n in MODELS["saes.lp"])
+
+
+def test_a_modified_model_is_not_recognised(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # one more static condition on a move: no longer the shipped model, so nothing is added
+    text = (
+        Path(SAES)
+        .read_text()
+        .replace("connected(J,L), gripper(G),", "connected(J,L), link(L), gripper(G),")
+    )
+    assert text != Path(SAES).read_text()
+    changed = tmp_path / "saes.lp"
+    changed.write_text(text)
+    known = select([changed])
+    assert known.model is None and not known.files
+    ((_, inst),) = A.generate("extended", [3], [4], 1, 5)
+    code, data = plan_json([str(changed), write(tmp_path, inst, "i.lp")], capsys)
+    assert code == 0 and data["stats"]["knowledge"]["added"] == []
+    assert "not one of the shipped models" in data["stats"]["knowledge"]["reason"]
+    assert data["length"] == A.extended_optimum(inst)
+
+
+def test_nothing_is_added_beside_other_files_or_to_their_constants(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    ((_, inst),) = A.generate("extended", [3], [4], 1, 6)
+    path = write(tmp_path, inst, "i.lp")
+    extra = tmp_path / "extra.lp"
+    extra.write_text("extra(1).\n")
+    _, data = plan_json([SAES, path, "--add", str(extra)], capsys)
+    assert data["stats"]["knowledge"]["added"] == []
+    _, data = plan_json([SAES, path, "--const", "setup=1"], capsys)
+    assert data["stats"]["knowledge"]["model"] == "saes.lp"
+    assert (
+        data["stats"]["knowledge"]["added"] == []
+        and "setup" in data["stats"]["knowledge"]["reason"]
+    )
+
+
+def test_plain_is_the_study_procedure(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    ((_, inst),) = A.generate("extended", [3], [4], 1, 8)
+    path = write(tmp_path, inst, "i.lp")
+    code, data = plan_json([SAES, path, "--plain", "--mode", "restart"], capsys)
+    assert code == 0 and data["optimal"] and data["length"] == A.extended_optimum(inst)
+    assert data["stats"]["start_horizon"] == 0 and data["stats"]["knowledge"]["added"] == []
+    assert data["stats"]["horizons"] == data["length"] + 1
+    capsys.readouterr()
+    assert main(["plan", SAES, path]) == 0
+    assert capsys.readouterr().out.startswith(
+        "knowledge files added: saes_symmetry.lp, saes_bound.lp"
+    )
+    assert main(["plan", SAES, path, "--plain", "--start-horizon", "2"]) == 2
+    assert "--plain starts at horizon 0" in capsys.readouterr().err
+
+
+def test_a_maximum_below_the_lower_bound_means_no_plan(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    ((_, inst),) = A.generate("extended", [4], [4], 1, 9)
+    path = write(tmp_path, inst, "i.lp")
+    low = A.extended_lower_bound(inst)
+    code, data = plan_json([SAES, path, "--max-horizon", str(low - 1)], capsys)
+    assert code == 1 and data["status"] == "no_plan" and data["stats"]["horizons"] == 0
+    code, data = plan_json([SAES, path, "--max-horizon", str(A.extended_optimum(inst))], capsys)
+    assert code == 0 and data["length"] == A.extended_optimum(inst)
