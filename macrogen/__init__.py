@@ -10,24 +10,39 @@ published formulas, emit the macro encoding, check it against its base, plan and
 >>> result = macrogen.plan("maes.lp", "instance.lp", start_horizon="auto")  # doctest: +SKIP
 >>> [str(s) for s in result.steps], result.expanded                     # doctest: +SKIP
 
-The functions of this page shadow the modules of the same names (``macrogen.plan`` is the
-function); the modules stay importable as ``from macrogen.plan import ...``.
+The names of this page are imported on first use (PEP 562), so that ``import macrogen`` and
+``macrogen plan`` load only what they use: planning does not load the checker, the composer
+or the macro language's grammar. The functions ``check``, ``compose``, ``emit`` and ``plan``
+shadow the modules of the same names (``macrogen.plan`` is the function, whatever was imported
+before); the modules stay importable as ``from macrogen.plan import ...``.
 """
 
 from __future__ import annotations
 
+import importlib
+import sys
+import types
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from macrogen._version import __version__
-from macrogen.check import check
-from macrogen.compose import Composition, compose_all
-from macrogen.emit import emit
 from macrogen.errors import MacrogenError
-from macrogen.model import ActionSchema, Domain, MacroSchema
-from macrogen.parse import load_domain
-from macrogen.plan import Plan, PlanStep, plan
-from macrogen.spec import MacroSpec, parse_spec, read_spec
+
+if TYPE_CHECKING:  # what the names are, for type checkers; imported on first use otherwise
+    from macrogen.check import check as check
+    from macrogen.compose import Composition as Composition
+    from macrogen.emit import emit as emit
+    from macrogen.model import ActionSchema as ActionSchema
+    from macrogen.model import Domain as Domain
+    from macrogen.model import MacroSchema as MacroSchema
+    from macrogen.parse import load_domain as load_domain
+    from macrogen.plan import Plan as Plan
+    from macrogen.plan import PlanStep as PlanStep
+    from macrogen.plan import plan as plan
+    from macrogen.spec import MacroSpec as MacroSpec
+    from macrogen.spec import parse_spec as parse_spec
+    from macrogen.spec import read_spec as read_spec
 
 __all__ = [
     "ActionSchema",
@@ -48,6 +63,48 @@ __all__ = [
     "read_spec",
 ]
 
+# name -> the module that defines it, imported on first use
+_LAZY = {
+    "ActionSchema": "macrogen.model",
+    "Composition": "macrogen.compose",
+    "Domain": "macrogen.model",
+    "MacroSchema": "macrogen.model",
+    "MacroSpec": "macrogen.spec",
+    "Plan": "macrogen.plan",
+    "PlanStep": "macrogen.plan",
+    "check": "macrogen.check",
+    "emit": "macrogen.emit",
+    "load_domain": "macrogen.parse",
+    "parse_spec": "macrogen.spec",
+    "plan": "macrogen.plan",
+    "read_spec": "macrogen.spec",
+}
+# the functions named like a module of the package: importing the module must not rebind them
+_SHADOWING = frozenset({"check", "compose", "emit", "plan"})
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'macrogen' has no attribute '{name}'")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
+
+
+class _Facade(types.ModuleType):
+    """The package module, keeping its functions when a module of the same name is imported
+    (the import system binds a submodule as an attribute of its package)."""
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name in _SHADOWING and isinstance(value, types.ModuleType):
+            return  # the function stays (resolved by __getattr__ when first asked for)
+        super().__setattr__(name, value)
+
 
 def compose(
     domain: Domain, spec: str | Path | MacroSpec | Sequence[MacroSpec]
@@ -55,6 +112,9 @@ def compose(
     """Compose macros over ``domain``: ``spec`` is a spec file's path, spec text (anything
     with a ``macro`` keyword and a newline or a full stop at its end), one parsed
     :class:`MacroSpec` or several. Returns one :class:`Composition` per macro, in order."""
+    from macrogen.compose import compose_all
+    from macrogen.spec import MacroSpec, parse_spec, read_spec
+
     if isinstance(spec, MacroSpec):
         specs: Sequence[MacroSpec] = [spec]
     elif isinstance(spec, Path):
@@ -65,3 +125,6 @@ def compose(
     else:
         specs = list(spec)
     return compose_all(domain, specs)
+
+
+sys.modules[__name__].__class__ = _Facade

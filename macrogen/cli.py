@@ -1,8 +1,11 @@
 """The ``macrogen`` command: one sub-command per module of :mod:`macrogen.commands`.
 
 Each command module offers ``register(subparsers)``, which adds its parser and sets
-``run(args) -> int`` as the handler. Errors of macrogen's own kind are printed as one line on
-stderr with exit status 2; nothing else is caught, so that a bug still shows its traceback.
+``run(args) -> int`` as the handler. Only the module of the command given is imported (so that
+``macrogen plan`` does not load the checker or the benchmark runner); the others appear in
+``macrogen --help`` by their one-line help of :data:`HELP`. Errors of macrogen's own kind are
+printed as one line on stderr with exit status 2; nothing else is caught, so that a bug still
+shows its traceback.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from collections.abc import Sequence
 from macrogen import commands
 from macrogen.errors import MacrogenError
 
-__all__ = ["main"]
+__all__ = ["HELP", "build_parser", "main"]
 
 # The order of `macrogen --help`; any other module of macrogen.commands follows these.
 _ORDER = (
@@ -32,10 +35,35 @@ _ORDER = (
     "suggest",
 )
 
+HELP = {
+    "demo": "the pipeline on the shipped encodings and a generated instance",
+    "generate": "write random articulated-object instances",
+    "parse": "read an encoding into action schemas",
+    "compose": "compose macros and write the macro encoding",
+    "regenerate": "remake encodings/generated/ from the shipped encodings and macros",
+    "plan": "find a plan of least length (fewest steps)",
+    "check": "check a macro encoding against its base encoding on instances",
+    "bench": "benchmark encodings on instances (time and memory limits, SQLite store)",
+    "report": "coverage, PAR10 and median tables, and a cactus plot, from a results store",
+    "suggest": "suggest macros from solved plans or from the dependency graph",
+    "execute": "plan, execute in a simulated world with faults, observe and re-plan",
+    "show": "draw an instance, or a plan on it (svg, png: a grid of frames; gif: an animation)",
+    "validate": "check instances (every inconsistency, with its place), or replay a plan on one",
+}
+"""Each command's help line in ``macrogen --help``, the same as its ``register()`` gives (a
+test checks it), so that listing the commands imports none of them. A command module missing
+here is imported to be listed."""
+
 
 def _command_modules() -> list[str]:
     found = {m.name for m in pkgutil.iter_modules(commands.__path__) if not m.name.startswith("_")}
     return [n for n in _ORDER if n in found] + sorted(found - set(_ORDER))
+
+
+def _chosen(argv: Sequence[str] | None) -> str | None:
+    """The command named on the command line (the first word that is not an option)."""
+    args = sys.argv[1:] if argv is None else argv
+    return next((a for a in args if not a.startswith("-")), None)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -45,7 +73,12 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(
+    argv: Sequence[str] | None = None, *, everything: bool = True
+) -> argparse.ArgumentParser:
+    """The parser of every command; with ``everything=False``, only the command that ``argv``
+    names is imported and registered, the others listed by their help line."""
+    chosen = _chosen(argv)
     parser = _Parser(
         prog="macrogen",
         description="Macro actions for clingo planning encodings: parse, compose, emit, "
@@ -54,8 +87,10 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name in _command_modules():
-        module = importlib.import_module(f"macrogen.commands.{name}")
-        module.register(sub)
+        if everything or name == chosen or name not in HELP:
+            importlib.import_module(f"macrogen.commands.{name}").register(sub)
+        else:
+            sub.add_parser(name, help=HELP[name])
     for command in sub.choices.values():
         # so that an error found after parsing can name the command it belongs to
         command.set_defaults(command_parser=command)
@@ -63,7 +98,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    parser = build_parser(argv, everything=False)
     args, extra = parser.parse_known_args(argv)
     if extra:
         # argparse would blame the top-level command; name the one that was given

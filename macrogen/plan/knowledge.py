@@ -20,14 +20,13 @@ installed product needs no checkout.
 
 from __future__ import annotations
 
-import hashlib
 from collections.abc import Collection, Sequence
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 from typing import Any
 
-__all__ = ["DATA", "MODELS", "Knowledge", "fingerprint", "select"]
+__all__ = ["DATA", "MODELS", "Knowledge", "normal_form", "select"]
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "knowledge"
 """Where the shipped models and their knowledge files are, as package data."""
@@ -53,19 +52,18 @@ class Knowledge:
         return {"model": self.model, "added": list(self.names), "reason": self.reason}
 
 
-def fingerprint(files: Sequence[str | Path]) -> str:
-    """A hash of the program's statements in clingo's normal form, as a sorted multiset."""
+def normal_form(files: Sequence[str | Path]) -> tuple[str, ...]:
+    """The program's statements in clingo's normal form, sorted (a multiset: order aside)."""
     from macrogen.asp import parse_program
 
     parsed = parse_program([str(f) for f in files])
-    texts = sorted(str(s) for f in parsed.files for s in parsed.raw.get(f, []))
-    return hashlib.sha256("\n".join(texts).encode("utf-8")).hexdigest()
+    return tuple(sorted(str(s) for f in parsed.files for s in parsed.raw.get(f, [])))
 
 
 @cache
-def _shipped() -> dict[str, str]:
-    """Fingerprint -> name of each shipped model."""
-    return {fingerprint([DATA / name]): name for name in MODELS}
+def _shipped() -> dict[tuple[str, ...], str]:
+    """Normal form -> name of each shipped model."""
+    return {normal_form([DATA / name]): name for name in MODELS}
 
 
 def _constants(path: Path) -> set[str]:
@@ -82,7 +80,7 @@ def select(encoding: Sequence[str | Path], constants: Collection[str] = ()) -> K
         return Knowledge((), None, "none added: other encoding files are loaded beside it")
     if not DATA.is_dir():  # pragma: no cover - a broken installation
         return Knowledge((), None, f"none added: the package data {DATA} is missing")
-    model = _shipped().get(fingerprint(encoding))
+    model = _shipped().get(normal_form(encoding))
     if model is None:
         return Knowledge((), None, "none added: the encoding is not one of the shipped models")
     names = MODELS[model]

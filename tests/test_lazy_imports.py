@@ -1,0 +1,103 @@
+"""``import macrogen`` and ``macrogen plan`` load only what they use (the names of the facade
+on first use, one command module per run); what is loaded is checked, never how long it takes."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from macrogen.cli import HELP, _command_modules, build_parser, main
+
+ROOT = Path(__file__).resolve().parent.parent
+SAES = str(ROOT / "encodings/base/saes.lp")
+# what planning never needs: the checker, the composer, the emitter, the suggester, the
+# benchmark runner and report, and their libraries
+NOT_FOR_PLANNING = (
+    "macrogen.check",
+    "macrogen.compose",
+    "macrogen.emit",
+    "macrogen.suggest",
+    "macrogen.bench",
+    "macrogen.report",
+    "macrogen.mutants",
+    "networkx",
+    "matplotlib",
+    "tqdm",
+)
+
+
+def loaded_after(code: str) -> set[str]:
+    """The modules loaded by a fresh interpreter after running ``code``."""
+    probe = f"{code}\nimport json, sys\nprint(json.dumps(sorted(sys.modules)))"
+    out = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, check=True, cwd=ROOT
+    ).stdout
+    return set(json.loads(out.splitlines()[-1]))
+
+
+def test_import_macrogen_loads_no_stage() -> None:
+    loaded = {m for m in loaded_after("import macrogen") if m.startswith("macrogen")}
+    assert loaded == {"macrogen", "macrogen._version", "macrogen.errors"}
+    assert "clingo" not in loaded_after("import macrogen")
+
+
+def test_planning_loads_no_other_stage(tmp_path: Path) -> None:
+    from macrogen.domains import articulated as A
+
+    ((_, inst),) = A.generate("extended", [3], [4], 1, 1)
+    path = tmp_path / "i.lp"
+    path.write_text(A.write_instance(inst))
+    for argv in (["plan", "--help"], ["plan", SAES, str(path)]):
+        code = (
+            "import contextlib, io\nfrom macrogen.cli import main\n"
+            f"with contextlib.redirect_stdout(io.StringIO()):\n"
+            f"    try:\n        main({argv!r})\n    except SystemExit:\n        pass"
+        )
+        loaded = loaded_after(code)
+        assert "macrogen.plan" in loaded
+        assert not {m for m in loaded if m.split(".")[0:2] == ["macrogen", "commands"]} - {
+            "macrogen.commands",
+            "macrogen.commands.plan",
+        }
+        wrong = {m for m in loaded for n in NOT_FOR_PLANNING if m == n or m.startswith(n + ".")}
+        assert not wrong, argv
+
+
+def test_the_help_lines_are_the_commands_own() -> None:
+    sub = argparse.ArgumentParser().add_subparsers()
+    for name in _command_modules():
+        importlib.import_module(f"macrogen.commands.{name}").register(sub)
+    own = {a.dest: a.help for a in sub._choices_actions}
+    assert own == {n: HELP[n] for n in own}
+    assert set(own) == set(HELP)
+
+
+def test_the_listing_names_every_command(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    out = capsys.readouterr().out
+    assert all(name in out and HELP[name][:30] in " ".join(out.split()) for name in HELP)
+    assert set(build_parser()._subparsers._group_actions[0].choices) == set(HELP)  # type: ignore[union-attr]
+
+
+def test_the_facade_names_resolve_and_the_functions_stay() -> None:
+    # importing a module binds it on its package: the facade's functions must stay
+    import macrogen.check
+    import macrogen.compose
+    import macrogen.emit
+    import macrogen.plan
+
+    for name in macrogen.__all__:
+        assert getattr(macrogen, name) is not None
+    assert macrogen.plan.__module__ == "macrogen.plan" and callable(macrogen.plan)
+    assert macrogen.check.__name__ == "check" and callable(macrogen.check)
+    assert macrogen.emit.__name__ == "emit" and macrogen.compose.__module__ == "macrogen"
+    assert set(macrogen.__all__) <= set(dir(macrogen))
+    with pytest.raises(AttributeError, match="no attribute 'nope'"):
+        macrogen.nope  # noqa: B018
