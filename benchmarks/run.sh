@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The benchmarks of docs/benchmarks.md, as commands. Usage: benchmarks/run.sh SECTION...
-# Sections: planner (issue 2), macros (issue 4), study (issue 6), all. About 3 hours for all. Results go to
+# Sections: planner (issue 2), macros (issue 4), study (issue 6), all. About 3 hours for all;
+# scale (issue 16, not in all): the default configuration against the plain procedure on a small
+# subset, about 15 minutes (SCALE=full: the default one on the whole layout, hours). Results go to
 # benchmarks/results/SECTION.sqlite (an interrupted run resumes); reports to
 # benchmarks/results/SECTION-*.md and cactus plots next to them.
 set -euo pipefail
@@ -78,12 +80,34 @@ study() {
   "$M" report --db $db --format markdown --output $OUT/study-report.md --plot $OUT/study-cactus.png --log-y
 }
 
+scale() {
+  # `macrogen plan` with no flags (the domain's lower bound as start, the shipped model's
+  # knowledge files added) against the study's plain procedure (restart from horizon 0)
+  local db=$OUT/scale.sqlite
+  if [ "${SCALE:-subset}" = full ]; then
+    # the goal's layout: 4-15 links at 4, 6, 8 and 12 angles, 5 objects per class, 300 s
+    db=$OUT/scale-full.sqlite
+    "$M" generate --model extended --links 4,5,6,7,8,9,10,11,12,13,14,15 --angles 4,6,8,12 --per-class 5 --seed 2029 --out $INST/scale-full-ext
+    TIMEOUT=300 bench $db incremental "" "SAES-default=$B/saes.lp" $INST/scale-full-ext
+    "$M" report --db $db --format markdown --output $OUT/scale-full-report.md --plot $OUT/scale-full-cactus.png --log-y
+    return
+  fi
+  "$M" generate --model extended --links 4,5,6,7,8,9,10 --angles 4,6 --per-class 1 --seed 2029 --out $INST/scale-ext
+  "$M" generate --model simple --links 8,10 --angles 4,6 --per-class 1 --seed 2029 --out $INST/scale-std
+  bench $db incremental "" "SAES-default=$B/saes.lp" $INST/scale-ext
+  bench $db restart "--plain" "SAES-plain=$B/saes.lp" $INST/scale-ext
+  bench $db incremental "" "Standard-default=$B/standard.lp" $INST/scale-std
+  bench $db restart "--plain" "Standard-plain=$B/standard.lp" $INST/scale-std
+  "$M" report --db $db --format markdown --output $OUT/scale-report.md --plot $OUT/scale-cactus.png --log-y
+}
+
 for section in "${@:-all}"; do
   case "$section" in
     planner) planner ;;
     macros) macros ;;
     study) study ;;
+    scale) scale ;;
     all) planner; macros; study ;;
-    *) echo "unknown section: $section (planner, macros, study, all)" >&2; exit 2 ;;
+    *) echo "unknown section: $section (planner, macros, study, scale, all)" >&2; exit 2 ;;
   esac
 done
