@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The benchmarks of docs/benchmarks.md, as commands. Usage: benchmarks/run.sh SECTION...
-# Sections: planner (issue 2), macros (issue 4), study (issue 6), all. About 3 hours for all. Results go to
+# Sections: planner (issue 2), macros (issue 4), study (issue 6), all. About 3 hours for all;
+# scale (issue 16, not in all): the default configuration against the plain procedure on a small
+# subset, about 15 minutes (SCALE=full: the default one on the whole layout, hours). Results go to
 # benchmarks/results/SECTION.sqlite (an interrupted run resumes); reports to
 # benchmarks/results/SECTION-*.md and cactus plots next to them.
 set -euo pipefail
@@ -16,7 +18,7 @@ B=encodings/base
 G=encodings/generated
 
 bench() {  # bench DB MODE "PLAN ARGS" ENCODINGS INSTANCES
-  "$M" bench --db "$1" --mode "$2" --plan-args "$3" --encodings "$4" --instances "$5" \
+  "$M" bench --db "$1" --mode "$2" --plan-args="$3" --encodings "$4" --instances "$5" \
     --timeout "$TIMEOUT" --memory-limit "$MEM" --jobs "$JOBS" --no-progress
 }
 
@@ -27,21 +29,21 @@ planner() {
   "$M" generate --model simple --links 12 --angles 4,6 --per-class 10 --seed 2026 --out $INST/planner-std
   local best=$B/saes.lp+$B/saes_symmetry.lp+$B/saes_bound.lp
   # the published procedure, incremental solving, and the best combination, side by side
-  bench $db restart "" "saes-restart=$B/saes.lp" $INST/planner-ext
-  bench $db incremental "" "saes-incremental=$B/saes.lp" $INST/planner-ext
+  bench $db restart "--plain" "saes-restart=$B/saes.lp" $INST/planner-ext
+  bench $db incremental "--plain" "saes-incremental=$B/saes.lp" $INST/planner-ext
   bench $db incremental "--start-horizon auto" "saes-best=$best" $INST/planner-ext
-  bench $db incremental "--satisficing --start-horizon auto" "saes-satisficing=$B/saes.lp" $INST/planner-ext
+  bench $db incremental "--satisficing --start-horizon auto --knowledge none" "saes-satisficing=$B/saes.lp" $INST/planner-ext
   bench $db incremental "--satisficing --start-horizon auto" "saes-satisficing-best=$best" $INST/planner-ext
   # each lever alone (and all together with two threads), on 5 and 6 links at 4 angles
   mkdir -p $INST/planner-levers
   cp -r $INST/planner-ext/5_4 $INST/planner-ext/6_4 $INST/planner-levers/
-  bench $db incremental "--start-horizon auto" "lever-lower-bound=$B/saes.lp" $INST/planner-levers
-  bench $db incremental "" "lever-symmetry=$B/saes.lp+$B/saes_symmetry.lp" $INST/planner-levers
-  bench $db incremental "" "lever-bound-constraints=$B/saes.lp+$B/saes_bound.lp" $INST/planner-levers
+  bench $db incremental "--start-horizon auto --knowledge none" "lever-lower-bound=$B/saes.lp" $INST/planner-levers
+  bench $db incremental "--plain" "lever-symmetry=$B/saes.lp+$B/saes_symmetry.lp" $INST/planner-levers
+  bench $db incremental "--plain" "lever-bound-constraints=$B/saes.lp+$B/saes_bound.lp" $INST/planner-levers
   bench $db incremental "--start-horizon auto --threads 2 --config many" "lever-all-2-threads=$best" $INST/planner-levers
   # Standard on 12 links
-  bench $db restart "" "standard-restart=$B/standard.lp" $INST/planner-std
-  bench $db incremental "" "standard-incremental=$B/standard.lp" $INST/planner-std
+  bench $db restart "--plain" "standard-restart=$B/standard.lp" $INST/planner-std
+  bench $db incremental "--plain" "standard-incremental=$B/standard.lp" $INST/planner-std
   bench $db incremental "--start-horizon auto" "standard-best=$B/standard.lp+$B/standard_bound.lp" $INST/planner-std
   "$M" report --db $db --format markdown --output $OUT/planner-report.md --plot $OUT/planner-cactus.png --log-y
 }
@@ -50,9 +52,9 @@ macros() {
   local db=$OUT/macros.sqlite
   "$M" generate --model extended --links 4,5,6,7,8 --angles 4,6 --per-class 5 --seed 2027 --out $INST/macros-ext
   # plain encodings, incremental planner from horizon 0
-  bench $db incremental "" "saes=$B/saes.lp" $INST/macros-ext
-  bench $db incremental "" "maes=$G/maes.lp" $INST/macros-ext
-  bench $db incremental "" "maes-only=$G/maes_only.lp" $INST/macros-ext
+  bench $db incremental "--plain" "saes=$B/saes.lp" $INST/macros-ext
+  bench $db incremental "--plain" "maes=$G/maes.lp" $INST/macros-ext
+  bench $db incremental "--plain" "maes-only=$G/maes_only.lp" $INST/macros-ext
   # with the planner's knowledge: symmetry breaking, bound on the steps left, lower-bound start
   bench $db incremental "--start-horizon auto" "saes-best=$B/saes.lp+$B/saes_symmetry.lp+$B/saes_bound.lp" $INST/macros-ext
   bench $db incremental "--start-horizon auto --const setup=1" "maes-best=$G/maes_symmetry.lp+$B/saes_bound.lp" $INST/macros-ext
@@ -69,8 +71,8 @@ study() {
   "$M" generate --model extended --links 4,5,6,7,8,10,11,12 --angles 4,6 --per-class 2 --seed 2028 --out $INST/study-ext
   "$M" generate --model simple --links 4,5,6,7,8,10,11,12 --angles 4,6 --per-class 2 --seed 2028 --out $INST/study-std
   # the study's procedure (restart from horizon 0) on the shipped encodings
-  bench $db restart "" "Standard=$B/standard.lp" $INST/study-std
-  bench $db restart "" "SAES=$B/saes.lp,MAES=$G/maes.lp,MAES-only=$G/maes_only.lp" $INST/study-ext
+  bench $db restart "--plain" "Standard=$B/standard.lp" $INST/study-std
+  bench $db restart "--plain" "SAES=$B/saes.lp,MAES=$G/maes.lp,MAES-only=$G/maes_only.lp" $INST/study-ext
   # and this project's planner with its knowledge files (docs/domain.md, "Planner knowledge")
   bench $db incremental "--start-horizon auto" "Standard-best=$B/standard.lp+$B/standard_bound.lp" $INST/study-std
   bench $db incremental "--start-horizon auto" "SAES-best=$B/saes.lp+$B/saes_symmetry.lp+$B/saes_bound.lp" $INST/study-ext
@@ -78,12 +80,34 @@ study() {
   "$M" report --db $db --format markdown --output $OUT/study-report.md --plot $OUT/study-cactus.png --log-y
 }
 
+scale() {
+  # `macrogen plan` with no flags (the domain's lower bound as start, the shipped model's
+  # knowledge files added) against the study's plain procedure (restart from horizon 0)
+  local db=$OUT/scale.sqlite
+  if [ "${SCALE:-subset}" = full ]; then
+    # the goal's layout: 4-15 links at 4, 6, 8 and 12 angles, 5 objects per class, 300 s
+    db=$OUT/scale-full.sqlite
+    "$M" generate --model extended --links 4,5,6,7,8,9,10,11,12,13,14,15 --angles 4,6,8,12 --per-class 5 --seed 2029 --out $INST/scale-full-ext
+    TIMEOUT=300 bench $db incremental "" "SAES-default=$B/saes.lp" $INST/scale-full-ext
+    "$M" report --db $db --format markdown --output $OUT/scale-full-report.md --plot $OUT/scale-full-cactus.png --log-y
+    return
+  fi
+  "$M" generate --model extended --links 4,5,6,7,8,9,10 --angles 4,6 --per-class 1 --seed 2029 --out $INST/scale-ext
+  "$M" generate --model simple --links 8,10 --angles 4,6 --per-class 1 --seed 2029 --out $INST/scale-std
+  bench $db incremental "" "SAES-default=$B/saes.lp" $INST/scale-ext
+  bench $db restart "--plain" "SAES-plain=$B/saes.lp" $INST/scale-ext
+  bench $db incremental "" "Standard-default=$B/standard.lp" $INST/scale-std
+  bench $db restart "--plain" "Standard-plain=$B/standard.lp" $INST/scale-std
+  "$M" report --db $db --format markdown --output $OUT/scale-report.md --plot $OUT/scale-cactus.png --log-y
+}
+
 for section in "${@:-all}"; do
   case "$section" in
     planner) planner ;;
     macros) macros ;;
     study) study ;;
+    scale) scale ;;
     all) planner; macros; study ;;
-    *) echo "unknown section: $section (planner, macros, study, all)" >&2; exit 2 ;;
+    *) echo "unknown section: $section (planner, macros, study, scale, all)" >&2; exit 2 ;;
   esac
 done

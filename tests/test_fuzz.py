@@ -117,6 +117,8 @@ def _workspace(root: Path) -> None:
     checkout = root / "checkout"
     for part in ("base", "macros", "generated"):
         shutil.copytree(ROOT / "encodings" / part, checkout / "encodings" / part)
+    # regenerate also remakes the package's copies of the knowledge files
+    shutil.copytree(ROOT / "macrogen" / "data", checkout / "macrogen" / "data")
     (root / "out").mkdir()
 
 
