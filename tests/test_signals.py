@@ -134,7 +134,15 @@ def test_a_plan_still_grounding_at_its_time_limit_is_killed(tmp_path: Path) -> N
 def test_plan_memory_limit_is_a_memout(tmp_path: Path) -> None:
     (big,) = instances(tmp_path, 3000, 4, 1)
     plan = Spawned(
-        tmp_path, "plan", SAES, big, "--plain", "--timeout", "120", "--memory-limit", "300",
+        tmp_path,
+        "plan",
+        SAES,
+        big,
+        "--plain",
+        "--timeout",
+        "120",
+        "--memory-limit",
+        "300",
         "--json",
     )
     code, out, err = plan.finish()
