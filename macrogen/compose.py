@@ -301,7 +301,7 @@ class _Composer:
         self.raw = steps
         self.name = spec.name
         self.notes: list[str] = []
-        self.taken: set[str] = set()
+        self.taken: set[str] = {TIME.name}  # T is the time step of every emitted rule
         self.rules: list[Rule] = []
         self.aux: dict[str, Signature] = {}
         self.stage_defined: set[tuple[str, int, int]] = set()

@@ -451,3 +451,18 @@ def test_a_step_that_adds_what_it_deletes_by_strong_negation_never_applies() -> 
         ctl.add("base", [], program + f"time(0..timemax). p(1,0).\n:- not {step}.\n")
         ctl.ground([("base", [])])
         assert ctl.solve().satisfiable == (step == "a(1,0)"), step
+
+
+def test_a_fresh_parameter_is_never_the_time_variable() -> None:
+    """Found with the PDDL front end: an action whose argument is written T2 gave the macro
+    `a ; a` a parameter T, the time step of every emitted rule."""
+    text = (
+        "obj(1..2).\n"
+        "{ a(T2,T) } :- obj(T2), time(T), T < timemax, p(T2,T).\n"
+        "q(T2,T+1) :- a(T2,T).\n"
+        "p(V,T+1) :- p(V,T), time(T), T < timemax.\n"
+        "q(V,T+1) :- q(V,T), time(T), T < timemax.\n"
+    )
+    domain = read_domain_text(text, "t.lp")
+    (comp,) = _compose(domain, "macro m = a ; a.")
+    assert "T" not in comp.macro.schema.params
