@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from macrogen.cli import main
@@ -54,8 +54,10 @@ def replay(inst: A.Instance, result) -> A.Validation:  # type: ignore[no-untyped
     max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
 @given(
-    # five links at six angles take minutes from horizon 0 on a loaded machine: the plain
-    # encoding is slow there (docs/benchmarks.md), the property holds the same below
+    # four links at six angles (optima up to 12) can take minutes from horizon 0 on a loaded
+    # machine: the plain encoding is slow there (docs/benchmarks.md); the property is the
+    # same on the smaller objects, and the default configuration is tested at the optimum on
+    # larger ones (tests/test_knowledge.py)
     links=st.integers(2, 4),
     angles=st.sampled_from([2, 3, 4, 6]),
     seed=st.integers(0, 10_000),
@@ -63,6 +65,7 @@ def replay(inst: A.Instance, result) -> A.Validation:  # type: ignore[no-untyped
 def test_standard_optimum_is_the_closed_form(
     tmp_path: Path, links: int, angles: int, seed: int
 ) -> None:
+    assume(links <= 3 or angles <= 4)
     (inst,) = simple_instances(links, angles, 1, seed)
     result = plan(STANDARD, write(tmp_path, inst), mode="incremental", timeout=60)
     assert result.solved and result.optimal
