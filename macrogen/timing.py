@@ -28,7 +28,6 @@ from macrogen.model import (
     AggElem,
     Atom,
     BinOp,
-    BodyLit,
     Choice,
     Cmp,
     CondLit,
@@ -41,6 +40,7 @@ from macrogen.model import (
     Var,
     term_vars,
 )
+from macrogen.walk import atoms_of, body_atoms
 
 __all__ = [
     "Key",
@@ -105,39 +105,6 @@ class TimeModel:
 
 def key(atom: Atom) -> Key:
     return (atom.pred, len(atom.args))
-
-
-def atoms_of(rule: Rule) -> Iterator[tuple[Atom, bool]]:
-    """Every atom of a rule with whether it is in the head."""
-    head = rule.head
-    if isinstance(head, Atom):
-        yield head, True
-    elif isinstance(head, Choice):
-        for e in head.elements:
-            yield e.lit.atom, True
-            for c in e.condition:
-                if isinstance(c, Lit):
-                    yield c.atom, False
-    for b in rule.body:
-        yield from body_atoms(b)
-
-
-def body_atoms(b: BodyLit) -> Iterator[tuple[Atom, bool]]:
-    if isinstance(b, Lit):
-        yield b.atom, False
-    elif isinstance(b, CondLit):
-        yield b.lit.atom, False
-        for c in b.condition:
-            if isinstance(c, Lit):
-                yield c.atom, False
-    elif isinstance(b, Agg):
-        for e in b.elements:
-            if isinstance(e, CondLit):
-                yield from body_atoms(e)
-            else:
-                for c in e.condition:
-                    if isinstance(c, Lit):
-                        yield c.atom, False
 
 
 def _comparisons(rule: Rule) -> Iterator[Cmp]:

@@ -354,16 +354,7 @@ def test_the_studys_linkToCentral_Grasp_is_not_proved(tmp_path: Path) -> None:
     ``not in_centre(J1)`` on a joint that it does not centre (J2)."""
     base_file = str(STUDY / "saes_encoding_only_single.asp")
     macro_file = str(STUDY / "maes_encoding_only_macros.asp")
-    spec = tmp_path / "study.macros"
-    spec.write_text(
-        "macro linkToCentral_Grasp(L1,L2,J1,J2,G1,G2) =\n"
-        "    move_link_to_central(L1,J2,G1) ; take_links_to_move(L1,L2,J2,G1,G2).\n"
-        "macro changeAngle_release(L1,L2,J,G1,G2,A1,A2) =\n"
-        "    changeAngle(L1,L2,J,A1,A2,G1,G2) ; release_links(L1,L2,J,G1,G2).\n"
-        "macro grasp_changeAngle_release(L1,L2,J,A1,A2,G1,G2) =\n"
-        "    take_links_to_move(L1,L2,J,G1,G2) ; changeAngle(L1,L2,J,A1,A2,G1,G2) ;\n"
-        "    release_links(L1,L2,J,G1,G2).\n"
-    )
+    spec = Path(__file__).parent / "data" / "dialects" / "study.macros"
     base, macro = load_domain([base_file]), load_domain([macro_file])
     actions = {a.name: a.arity for a in macro.actions}
     directives = macro_directives(parse_program([macro_file]))

@@ -290,16 +290,7 @@ def test_the_published_macros_compose_over_the_studys_saes_and_plan(tmp_path: Pa
 @needs_study
 def test_the_studys_hand_written_maes_is_not_its_sequences(tmp_path: Path) -> None:
     enc = STUDY / "encodings"
-    spec = tmp_path / "study.macros"
-    spec.write_text(
-        "macro linkToCentral_Grasp(L1,L2,J1,J2,G1,G2) =\n"
-        "    move_link_to_central(L1,J2,G1) ; take_links_to_move(L1,L2,J2,G1,G2).\n"
-        "macro changeAngle_release(L1,L2,J,G1,G2,A1,A2) =\n"
-        "    changeAngle(L1,L2,J,A1,A2,G1,G2) ; release_links(L1,L2,J,G1,G2).\n"
-        "macro grasp_changeAngle_release(L1,L2,J,A1,A2,G1,G2) =\n"
-        "    take_links_to_move(L1,L2,J,G1,G2) ; changeAngle(L1,L2,J,A1,A2,G1,G2) ;\n"
-        "    release_links(L1,L2,J,G1,G2).\n"
-    )
+    spec = Path(__file__).parent / "data" / "dialects" / "study.macros"
     report = check(
         str(enc / "saes_encoding_only_single.asp"),
         str(enc / "maes_encoding_only_macros.asp"),

@@ -93,3 +93,14 @@ def memory_mb(text: str) -> int | None:
     if value > 1 << 30:
         raise argparse.ArgumentTypeError(f"{text} is more memory than any machine has")
     return value or None
+
+
+def add_dialect_option(p: argparse.ArgumentParser) -> None:
+    """``--dialect``: the conventions an encoding is read in (docs/encoding-conventions.md)."""
+    p.add_argument(
+        "--dialect",
+        default="auto",
+        metavar="NAMES",
+        help="the conventions to read the encoding in: auto (found from the program), "
+        "internal (none), or a comma list of incmode, timearg, horizon, shift, samestep",
+    )

@@ -7,6 +7,7 @@ import json
 import sys
 
 from macrogen.commands._limits import refuse_wrapped_integers
+from macrogen.commands._options import add_dialect_option
 from macrogen.describe import domain_json, domain_text
 from macrogen.fileio import Named, refuse_duplicates, refuse_overwriting, write_atomic
 from macrogen.graph import dependency_graph, to_dot
@@ -21,13 +22,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "add and delete effects, conditional effects, local constraints.",
     )
     p.add_argument("encoding", nargs="+", help="encoding file(s), read as one program")
-    p.add_argument(
-        "--dialect",
-        default="auto",
-        metavar="NAMES",
-        help="the conventions to read the encoding in: auto (found from the program), "
-        "internal (none), or a comma list of incmode, timearg, horizon, shift, samestep",
-    )
+    add_dialect_option(p)
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
     p.add_argument(
         "--graph",

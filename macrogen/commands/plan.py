@@ -20,6 +20,7 @@ from macrogen.commands._limits import huge_horizon, wrapped_integers
 from macrogen.commands._options import (
     CLINGO_MAX,
     MAX_HORIZON,
+    add_dialect_option,
     integer,
     memory_mb,
     seconds,
@@ -116,13 +117,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         metavar="NAME=VALUE",
         help="set a #const of the program, like clingo's -c (repeatable)",
     )
-    p.add_argument(
-        "--dialect",
-        default="auto",
-        metavar="NAMES",
-        help="the conventions to read the encoding in: auto (found from the program), "
-        "internal (none), or a comma list of incmode, timearg, horizon, shift, samestep",
-    )
+    add_dialect_option(p)
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
     p.add_argument(
         "--show",

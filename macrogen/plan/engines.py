@@ -4,6 +4,8 @@ the goal switched on by the external ``query(h)``). Both solve the internal prog
 
 from __future__ import annotations
 
+from typing import Protocol
+
 import clingo
 
 from macrogen.asp.solving import Deadline, Expired, Messages, Outcome, control, ground, solve
@@ -14,14 +16,13 @@ from macrogen.plan.program import Program, internal_text
 __all__ = ["Engine", "Expired", "Incremental", "Restart", "check_defined", "signature_of"]
 
 
-class Engine:
+class Engine(Protocol):
     """Solve the program at horizon ``h`` within ``budget`` seconds (and the deadline)."""
 
-    def solve(self, h: int, budget: float | None) -> Outcome:  # pragma: no cover - protocol
-        raise NotImplementedError
+    def solve(self, h: int, budget: float | None) -> Outcome: ...
 
 
-class Incremental(Engine):
+class Incremental:
     """One Control; each horizon grounds one more step and switches the goal on."""
 
     def __init__(self, program: Program, options: list[str], deadline: Deadline) -> None:
@@ -59,7 +60,7 @@ class Incremental(Engine):
         return outcome
 
 
-class Restart(Engine):
+class Restart:
     """A fresh Control per horizon: the study's procedure."""
 
     def __init__(self, program: Program, options: list[str], deadline: Deadline) -> None:

@@ -9,7 +9,7 @@ from dataclasses import replace
 from macrogen.asp import Parsed, SourceStatement
 from macrogen.model import Rule
 
-__all__ = ["rewritten", "with_rule"]
+__all__ = ["rewritten", "with_rule", "without_statements"]
 
 
 def with_rule(s: SourceStatement, rule: Rule | None) -> SourceStatement:
@@ -19,13 +19,9 @@ def with_rule(s: SourceStatement, rule: Rule | None) -> SourceStatement:
     return replace(s, rule=rule, internal=None if rule is None else str(rule))
 
 
-def rewritten(
-    parsed: Parsed,
-    fn: Callable[[int, SourceStatement, Rule], Rule],
-    statements: Iterable[SourceStatement] | None = None,
-) -> Parsed:
-    """``parsed`` with ``fn(index, statement, rule)`` applied to every represented rule."""
-    out = Parsed(
+def without_statements(parsed: Parsed) -> Parsed:
+    """A program with ``parsed``'s files, texts and directives and no statements yet."""
+    return Parsed(
         directives=parsed.directives,
         texts=parsed.texts,
         raw=parsed.raw,
@@ -33,6 +29,15 @@ def rewritten(
         includes=parsed.includes,
         incmode=parsed.incmode,
     )
+
+
+def rewritten(
+    parsed: Parsed,
+    fn: Callable[[int, SourceStatement, Rule], Rule],
+    statements: Iterable[SourceStatement] | None = None,
+) -> Parsed:
+    """``parsed`` with ``fn(index, statement, rule)`` applied to every represented rule."""
+    out = without_statements(parsed)
     for i, s in enumerate(parsed.statements if statements is None else statements):
         if s.rule is None:
             out.statements.append(s)

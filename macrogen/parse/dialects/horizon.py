@@ -30,7 +30,7 @@ from macrogen.model import (
     map_terms,
     simplify,
 )
-from macrogen.parse.dialects.common import rewritten, with_rule
+from macrogen.parse.dialects.common import rewritten, with_rule, without_statements
 from macrogen.timing import ACTION, TimeModel, key, offset_in
 from macrogen.walk import atoms_of, fresh_name
 
@@ -112,14 +112,7 @@ def constant_for_facts(
         )
     names = {s.name for s in parsed.statements if s.name}
     horizon = name or fresh_name("horizon", names, plain=True)
-    out = Parsed(
-        directives=parsed.directives,
-        texts=parsed.texts,
-        raw=parsed.raw,
-        files=parsed.files,
-        includes=parsed.includes,
-        incmode=parsed.incmode,
-    )
+    out = without_statements(parsed)
     first = facts[0][0]
     skip = {i for i, _ in facts}
     for i, s in enumerate(parsed.statements):

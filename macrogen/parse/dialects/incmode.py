@@ -36,6 +36,7 @@ from macrogen.model import (
     map_terms,
     simplify,
 )
+from macrogen.parse.dialects.common import without_statements
 from macrogen.walk import fresh_name, rule_vars
 
 QUERY = "query"
@@ -68,14 +69,7 @@ def to_one_shot(parsed: Parsed) -> tuple[Parsed, MultiShot]:
     """The one-shot form of a multi-shot program (see the module's docstring)."""
     params = _part_params(parsed)
     horizon = fresh_name("horizon", _names(parsed), plain=True)
-    out = Parsed(
-        directives=parsed.directives,
-        texts=parsed.texts,
-        raw=parsed.raw,
-        files=parsed.files,
-        includes=parsed.includes,
-        incmode=parsed.incmode,
-    )
+    out = without_statements(parsed)
     first = next((s for s in parsed.statements if s.kind != "program"), None)
     where = first.location if first is not None else SourceLocation(parsed.files[0])
     out.statements.append(
