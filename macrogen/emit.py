@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import partial
 
 from macrogen._version import __version__
 from macrogen.asp import SourceStatement, parse_sources
@@ -177,7 +178,7 @@ class _Writer:
             r = map_atoms(r, lambda a: self.back.atom(a, self.new))
             param = ms.step_param if part == "step" else ms.check_param
             if param and param != PARAM:
-                r = map_rule(r, lambda t, p=param: _renamed_param(t, p))
+                r = map_rule(r, partial(_renamed_param, param=param))
             out.append((part, r))
         return out
 

@@ -363,8 +363,9 @@ def _time_vars(rule: Rule, tm: TimeModel) -> set[str]:
             if v:
                 found.add(v)
         pos = tm.positions.get(key(a))
-        if pos is not None and isinstance(a.args[pos], Var) and not a.args[pos].is_wild:
-            found.add(a.args[pos].name)  # type: ignore[union-attr]
+        arg = a.args[pos] if pos is not None else None
+        if isinstance(arg, Var) and not arg.is_wild:
+            found.add(arg.name)
     if tm.horizon is not None:
         for c in _comparisons(rule):
             iv = interval_var(c)
@@ -391,7 +392,7 @@ def _find_horizon(
             arg = head.args[0]
             if isinstance(arg, Interval) and isinstance(arg.hi, Sym):
                 facts[arg.hi.name] += 1
-        tvars = set()
+        tvars: set[str] = set()
         for b in rule.body:
             if isinstance(b, Lit) and b.atom.pred == time_pred and len(b.atom.args) == 1:
                 tvars.update(term_vars(b.atom.args[0]))

@@ -139,7 +139,7 @@ def solve(ctl: clingo.Control, deadline: Deadline, budget: float | None = None) 
     found: list[list[clingo.Symbol]] = []
 
     def on_model(m: clingo.Model) -> bool:
-        found.append(m.symbols(atoms=True))
+        found.append(list(m.symbols(atoms=True)))
         return False  # the first model is all a plan needs
 
     left = deadline.left()
@@ -148,7 +148,7 @@ def solve(ctl: clingo.Control, deadline: Deadline, budget: float | None = None) 
     if left is not None and left <= 0:
         return Outcome("timeout")  # clingo would read a negative wait as "wait for ever"
     t0 = time.monotonic()
-    with ctl.solve(on_model=on_model, async_=True) as handle:  # type: ignore[union-attr]
+    with ctl.solve(on_model=on_model, async_=True) as handle:
         done = handle.wait(left) if left is not None else handle.wait()
         if not done:
             handle.cancel()

@@ -29,7 +29,7 @@ from macrogen.domains import DomainPlugin, find_plugin, lower_bound
 from macrogen.errors import InputError, SourceLocation
 from macrogen.fileio import Named, refuse_duplicates
 from macrogen.parse import dialect_names
-from macrogen.plan import MODES, Plan, clingo_error, load_program, plan
+from macrogen.plan import MODES, Plan, PlanStatus, clingo_error, load_program, plan
 from macrogen.processes import ChildError, run_in_child
 
 __all__ = ["EXIT_MEMOUT", "KILL_GRACE_S", "Memout", "plan_bounded", "register", "render", "run"]
@@ -239,7 +239,7 @@ def plan_bounded(
             "start_horizon": None,
             "killed": True,
         }
-        return Plan("timeout", False, None, (), stats)
+        return Plan(PlanStatus.TIMEOUT, False, None, (), stats)
     if outcome.kind == "memout":
         limit = f"{memory_limit} MB" if memory_limit is not None else "the memory available"
         why = f"out of memory under {limit} ({outcome.detail})"

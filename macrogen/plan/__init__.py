@@ -127,11 +127,11 @@ def plan(
     h = found.horizon
     assert h is not None
     steps = read_plan(prog, found.atoms, h)
-    constants = [o for i, o in enumerate(options) if i and options[i - 1] == "-c"]
-    constants = [x for c in constants for x in ("-c", c)]
-    replay(prog, _atoms_of(prog, found, h), h, constants)
+    values = [o for i, o in enumerate(options) if i and options[i - 1] == "-c"]
+    set_constants = [x for c in values for x in ("-c", c)]
+    replay(prog, _atoms_of(prog, found, h), h, set_constants)
     stats["expansion_replayed"] = (
-        replay_macros and bool(prog.macros) and replay_expansion(prog, steps, constants)
+        replay_macros and bool(prog.macros) and replay_expansion(prog, steps, set_constants)
     )
     if satisficing:
         steps = compress(steps)
