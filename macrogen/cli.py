@@ -151,7 +151,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             prefix = "" if err.location is not None else f"macrogen {args.command}: "
             if getattr(args, "json", False):
                 _print_json(err.to_json())
-            print(_one_line(f"{prefix}{err}"), file=sys.stderr)
+            for problem in getattr(err, "problems", (err,)):  # several: a line each
+                print(_one_line(f"{prefix}{problem}"), file=sys.stderr)
             return int(getattr(err, "exit_status", 2))
         except KeyboardInterrupt as stop:
             what = "terminated" if exit_status(stop) == 143 else "interrupted"

@@ -6,15 +6,19 @@ and it prints nothing else (no traceback) before exiting with status 2.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 __all__ = [
     "ClassificationError",
+    "Collector",
     "CompositionError",
     "EncodingSyntaxError",
     "InputError",
     "MacrogenError",
     "PlanError",
+    "Problems",
     "SourceLocation",
     "SpecError",
 ]
@@ -71,6 +75,65 @@ class EncodingSyntaxError(MacrogenError):
 
 class ClassificationError(MacrogenError):
     """The parser met a rule it cannot classify as part of an action encoding."""
+
+
+class Problems(ClassificationError):
+    """Several problems of one input, found in one reading. As one line it is the first
+    with a count of the others; the command line prints each on a line of its own."""
+
+    def __init__(self, problems: tuple[MacrogenError, ...]) -> None:
+        first = problems[0]
+        more = len(problems) - 1
+        message = first.message + (f" (and {more} more problem{'s' * (more > 1)})" * (more > 0))
+        super().__init__(message, first.location)
+        self.problems = problems
+
+    def __reduce__(self) -> tuple[type[Problems], tuple[tuple[MacrogenError, ...]]]:  # type: ignore[override]
+        return (type(self), (self.problems,))
+
+    def to_json(self) -> dict[str, object]:
+        out = super().to_json()
+        out["problems"] = [p.to_json() for p in self.problems]
+        return out
+
+
+class Collector:
+    """Goes on past a problem of one part of an input so that all are reported at once:
+    ``with collector.each(): ...`` notes a :class:`ClassificationError` raised inside,
+    ``raise_found()`` raises them together (in the order of their places)."""
+
+    def __init__(self) -> None:
+        self.found: list[MacrogenError] = []
+
+    @contextmanager
+    def each(self) -> Iterator[None]:
+        try:
+            yield
+        except Problems as err:
+            self.found.extend(err.problems)
+        except ClassificationError as err:
+            self.found.append(err)
+
+    def note(self, err: MacrogenError) -> None:
+        self.found.append(err)
+
+    def raise_found(self) -> None:
+        if not self.found:
+            return
+        seen: set[str] = set()
+        problems = []
+        for p in sorted(self.found, key=_place):
+            if str(p) not in seen:
+                seen.add(str(p))
+                problems.append(p)
+        if len(problems) == 1:
+            raise problems[0]
+        raise Problems(tuple(problems))
+
+
+def _place(err: MacrogenError) -> tuple[str, int, int]:
+    where = err.location
+    return ("", 0, 0) if where is None else (where.file, where.line, where.column)
 
 
 class SpecError(MacrogenError):

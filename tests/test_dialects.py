@@ -349,3 +349,69 @@ def test_a_meta_encoding_deletes_every_value_of_a_modified_variable() -> None:
     )
     (occurs,) = read_domain_text(text, "meta.lp").actions
     assert [str(e.atom) for e in occurs.delete] == ["holds(V,_)"]
+
+
+def test_a_macro_over_reified_actions_names_its_cases_by_their_terms(tmp_path: Path) -> None:
+    """`occurs(move(X,Y))` in a spec binds the generic action to its case `move`: the macro
+    takes the blocks as parameters, plans in one step, expands to the two moves, and is
+    equivalent to its sequence; with one of its preconditions dropped, it is not."""
+    spec = tmp_path / "tower.macros"
+    spec.write_text("macro tower(X,Y,Z) = occurs(move(X,Y)) ; occurs(move(Z,X)).\n")
+    out = tmp_path / "tower.lp"
+    text = compile_macros(REIFIED, str(spec)).text()
+    out.write_text(text)
+    result = plan(str(out), THREE, timeout=60)
+    assert result.solved and result.length == 1
+    (step,) = result.steps
+    assert (step.action, step.args) == ("tower", ("b", "c", "a"))
+    assert step.expands_to == (("occurs", ("move(b,c)",)), ("occurs", ("move(a,b)",)))
+    assert check(REIFIED, str(out), [THREE], depth=2).exit_status in (0, 4)
+    # the second move's "nothing on the block moved" dropped: the macro may move a covered
+    # block (the first move's is implied by the second's: moving X leaves what is on X)
+    rule = next(
+        ln
+        for ln in text.splitlines()
+        if ln.startswith(":- tower(") and "tower__holds_2(X,Y,Z,on(Z_s2,X_s2),T)" in ln
+    )
+    wrong = tmp_path / "wrong.lp"
+    wrong.write_text(text.replace(rule + "\n", ""))
+    assert check(REIFIED, str(wrong), [THREE], depth=2).exit_status == 1
+
+
+def test_a_spec_step_may_bind_a_parameter_to_a_function_term() -> None:
+    from macrogen.spec import parse_spec
+
+    (m,) = parse_spec('macro t(X,Y) = occurs(move(X,f(Y,1))) ; occurs(stack("s",_)).')
+    assert str(m) == 'macro t(X,Y) = occurs(move(X,f(Y,1))) ; occurs(stack("s",_)).'
+
+
+# ---------------------------------------------------------------------------------------------
+# every problem of a file at once
+
+
+TWO_PROBLEMS = """\
+#const timemax = 3.
+time(0..timemax).
+{ a(X,T) } :- item(X), time(T), T < timemax.
+{ b(X,T) } :- item(X), time(T), T < timemax.
+p(X,T+1) :- a(X,T).
+q(X,T+1) :- a(X,T), b(X,T).
+p(X,T+1) :- p(X,T), not a(X,T), time(T), T < timemax.
+r(X,T+1) :- b(X,T), a(Y,T).
+"""
+
+
+def test_the_reader_reports_every_problem_of_a_file_at_once(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "two.lp"
+    path.write_text(TWO_PROBLEMS)
+    with pytest.raises(ClassificationError) as err:
+        load_domain(str(path))
+    problems = getattr(err.value, "problems", ())
+    assert [(p.location.line if p.location else 0) for p in problems] == [6, 8]
+    assert "(and 1 more problem)" in err.value.message
+    assert main(["parse", str(path)]) == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert [ln.split(": ")[0] for ln in lines] == [f"{path}:6:1", f"{path}:8:1"]
+    assert all("reads several actions at once" in ln for ln in lines)

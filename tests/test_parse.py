@@ -1528,7 +1528,8 @@ def _only_macrogen_errors(text: str) -> None:
         domain = read_domain_text(text, "mutant.lp")
     except MacrogenError as err:
         assert err.location is not None
-        assert "\n" not in str(err)
+        for problem in getattr(err, "problems", (err,)):  # several problems: a line each
+            assert problem.location is not None and "\n" not in str(problem)
     else:
         domain_json(domain)
         dependency_graph(domain)

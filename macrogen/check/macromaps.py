@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import clingo
 
 from macrogen.errors import SourceLocation, SpecError
-from macrogen.model import Domain, Term, Var, term_vars
+from macrogen.model import Domain, Fn, Term, Var, term_vars
 from macrogen.spec import MacroExpansion, MacroSpec, read_spec
 
 __all__ = ["MacroMap", "call", "macro_maps"]
@@ -66,6 +66,8 @@ class MacroMap:
 def _term_text(t: Term, binding: dict[str, clingo.Symbol]) -> str:
     if isinstance(t, Var) and not t.is_wild and t.name in binding:
         return str(binding[t.name])
+    if isinstance(t, Fn):  # a pattern over reified actions: move(X,Y)
+        return f"{t.name}({','.join(_term_text(a, binding) for a in t.args)})"
     return str(t)
 
 

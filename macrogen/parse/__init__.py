@@ -38,7 +38,7 @@ from macrogen.parse.actions import action_schema
 from macrogen.parse.dialects import Convention, normalize
 from macrogen.parse.directives import read_directives
 from macrogen.parse.effects import with_effects
-from macrogen.parse.frames import find_frames
+from macrogen.parse.frames import Frame, find_frames
 from macrogen.parse.reading import TIME, Reading
 from macrogen.parse.roles import classify_rest
 from macrogen.parse.rules import collect_rules, head_text
@@ -105,9 +105,21 @@ def read_domain(
     frames = find_frames(rd)
     rd.fluents = {f.fluent for f in frames} | rd.declared["fluent"]
     _check_time_argument_last(rd)
-    actions = [with_effects(rd, action_schema(rd, k), k, frames) for k in rd.tm.actions]
+    actions = [a for k in rd.tm.actions if (a := _action(rd, k, frames)) is not None]
     classify_rest(rd)
+    rd.problems.raise_found()
     return _domain(rd, actions, convention)
+
+
+def _action(rd: Reading, k: Key, frames: list[Frame]) -> ActionSchema | None:
+    """The schema of action ``k``, or None when its reading met problems (noted in ``rd``)."""
+    before = len(rd.problems.found)
+    with rd.problems.each():
+        schema = with_effects(rd, action_schema(rd, k), k, frames)
+        if len(rd.problems.found) == before:
+            return schema
+    rd.failed.add(k)
+    return None
 
 
 def _start(parsed: Parsed, files: list[str]) -> Reading:

@@ -51,6 +51,7 @@ class _Found:
 def with_effects(rd: Reading, schema: ActionSchema, k: Key, frames: list[Frame]) -> ActionSchema:
     """``schema`` with the effects, deletes, registries and local constraints of action ``k``."""
     found = _Found()
+    before = len(rd.problems.found)
     for r in rd.rules:
         if rd.roles.get(r.index) in (Role.ACTION, Role.FRAME):
             continue
@@ -61,15 +62,21 @@ def with_effects(rd: Reading, schema: ActionSchema, k: Key, frames: list[Frame])
         if len(acts) > 1 or others:
             if r.rule.head is None:
                 continue  # a constraint between actions: global
-            read = ", ".join(str(a) for a in acts + others)
-            raise ClassificationError(
-                f"this rule reads several actions at once ({read}): an effect or "
-                "auxiliary belongs to one action",
-                r.location,
+            read = ", ".join(str(a) for a in rd.action_lits(r.rule))  # as written
+            rd.problems.note(
+                ClassificationError(
+                    f"this rule reads several actions at once ({read}): an effect or "
+                    "auxiliary belongs to one action",
+                    r.location,
+                )
             )
+            continue
         if any(rd.offset(a.atom) != 0 for a in acts):
             continue  # reads the action at another step: a global rule
-        _read_rule(rd, schema, k, r, acts[0].atom, found)
+        with rd.problems.each():  # every rule of the action that cannot be read, at once
+            _read_rule(rd, schema, k, r, acts[0].atom, found)
+    if len(rd.problems.found) > before:
+        return schema  # its rules' problems are noted; its frames would only echo them
     for f in frames:
         found.delete.extend(frame_deletes(rd, schema, k, f))
     constraints, registry = _attach_helpers(rd, found.constraints, found.registry)

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from macrogen.asp import Parsed
-from macrogen.errors import SourceLocation
+from macrogen.errors import Collector, SourceLocation
 from macrogen.model import (
     POS,
     Atom,
@@ -62,6 +62,9 @@ class Reading:
     owner: dict[int, tuple[str, ...]] = field(default_factory=dict)
     fluent_of: dict[int, Signature] = field(default_factory=dict)
     fluents: set[Key] = field(default_factory=set)
+    # the problems found so far: the reader goes on past one to report every one at once
+    problems: Collector = field(default_factory=Collector)
+    failed: set[Key] = field(default_factory=set)  # actions whose reading met a problem
     _read: set[Key] | None = None
 
     # -- places ---------------------------------------------------------------------------------

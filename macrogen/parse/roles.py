@@ -23,7 +23,10 @@ def classify_rest(rd: Reading) -> None:
                 if key(r.rule.head) in helper_preds:
                     rd.roles[r.index] = Role.HELPER
             continue
-        rd.roles[r.index] = _role(rd, r.rule, r.timed, r.location)
+        if any(key(a.atom) in rd.failed for a in rd.action_lits(r.rule)):
+            continue  # a rule of an action already refused: its problem is said there
+        with rd.problems.each():
+            rd.roles[r.index] = _role(rd, r.rule, r.timed, r.location)
 
 
 def _helper_predicates(rd: Reading) -> set[Key]:

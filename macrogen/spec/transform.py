@@ -12,7 +12,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
 
 from macrogen.errors import SourceLocation, SpecError
 from macrogen.fileio import read_text
-from macrogen.model import WILD, Num, Str, Sym, Term, Var
+from macrogen.model import WILD, Fn, Num, Str, Sym, Term, Var
 
 __all__ = ["MacroExpansion", "MacroSpec", "SpecStep", "macro_directives", "parse_spec", "read_spec"]
 
@@ -114,6 +114,9 @@ class _ToSpec(Transformer[Token, Any]):
     def constant(self, items: list[Token]) -> Term:
         return Sym(str(items[0]))
 
+    def function(self, items: list[Any]) -> Term:
+        return Fn(str(items[0]), tuple(items[1:]))
+
     def string(self, items: list[Token]) -> Term:
         return Str(str(items[0])[1:-1].encode().decode("unicode_escape"))
 
@@ -202,7 +205,17 @@ def _value(term: Term, binding: dict[str, Value]) -> Value:
         return term.name
     if isinstance(term, Str):
         return term.value
+    if isinstance(term, Fn):
+        # a pattern over reified actions (`move(X,Y)`): its value is the term in clingo's
+        # spelling, as the plan reader gives a function symbol (plan.reading.value)
+        return f"{term.name}({','.join(_spelled(a, binding) for a in term.args)})"
     raise SpecError(f"cannot expand the argument {term}")
+
+
+def _spelled(term: Term, binding: dict[str, Value]) -> str:
+    """An argument inside a function term, in clingo's spelling: a string written in the
+    spec keeps its quotes; a value bound from a plan is a number, a constant or a term."""
+    return str(term) if isinstance(term, Str) else str(_value(term, binding))
 
 
 def macro_directives(parsed: Any) -> dict[str, MacroExpansion]:

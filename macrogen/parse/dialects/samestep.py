@@ -17,7 +17,7 @@ Otherwise the rule is refused with its place and the reader that sees the differ
 from __future__ import annotations
 
 from macrogen.asp import Parsed
-from macrogen.errors import ClassificationError
+from macrogen.errors import ClassificationError, Collector
 from macrogen.model import POS, Agg, Atom, BinOp, Choice, Lit, Num, Rule, simplify
 from macrogen.parse.dialects.common import rewritten
 from macrogen.timing import Key, TimeModel, key, offset_in
@@ -54,8 +54,11 @@ def move_same_step(parsed: Parsed, tm: TimeModel, fluents: set[Key], indices: li
             "lets several actions share a step: write the effect at T+1",
             s.location,
         )
+    problems = Collector()  # every same-step effect that cannot be moved, at once
     for i in indices:
-        _check_readers(parsed, tm, fluents, i)
+        with problems.each():
+            _check_readers(parsed, tm, fluents, i)
+    problems.raise_found()
 
     def move(i: int, _s: object, rule: Rule) -> Rule:
         if i not in indices:
