@@ -52,8 +52,10 @@ from macrogen.model import (
     LocalConstraint,
     MacroSchema,
     Num,
+    Role,
     Rule,
     Signature,
+    Statement,
     Step,
     Str,
     Sym,
@@ -64,6 +66,7 @@ from macrogen.model import (
     term_vars,
 )
 from macrogen.spec import MacroSpec, SpecStep
+from macrogen.walk import atoms_of, fresh_name, rename_rule, rule_vars, subst_rule
 
 __all__ = ["Composition", "compose", "compose_all"]
 
@@ -489,6 +492,7 @@ class _Composer:
                         static.append(folded)
                     continue
                 constraints.append(self._local(c, b))
+        constraints.extend(self._state_constraints(len(steps)))
         for p in pre:
             if p in pre_neg:
                 raise CompositionError(
@@ -969,6 +973,52 @@ class _Composer:
             else:
                 body.append(lit)
         self.rules.append(Rule(head, tuple(body)))
+
+    def _state_constraints(self, n: int) -> list[LocalConstraint]:
+        """The encoding's constraints on a state, checked on each intermediate state too:
+        the base checks them between the steps of the sequence (a vertex collision of two
+        agents, two values of one fluent). The first and the last state are states of the
+        macro encoding, where the constraints themselves apply."""
+        out: list[LocalConstraint] = []
+        for s in self.domain.statements:
+            if s.role != Role.CONSTRAINT or s.rule is None:
+                continue
+            rule = self._state_constraint(s)
+            if rule is None:
+                continue
+            for k in range(2, n + 1):
+                body = tuple(self._rule_lit_at_stage(lit, k) for lit in rule.body)
+                out.append(LocalConstraint(body, (), s.location))
+        return out
+
+    def _state_constraint(self, s: Statement) -> Rule | None:
+        """Statement ``s`` as a constraint on the state at ``T`` (its variables apart from
+        the macro's), None when it reads actions or what they register (a constraint on the
+        actions of a step: none beside the macro's own); refused when it reads two steps."""
+        assert s.rule is not None
+        times: set[Term] = set()
+        for a, _ in atoms_of(s.rule):
+            if self.domain.action(a.pred) is not None or self._action_level(a):
+                return None
+            if a.args and self._state_atom(Atom(a.pred, a.args[:-1], a.neg)):
+                times.add(a.args[-1])
+        if not times:
+            return None
+        (t, *more) = times
+        if more or not isinstance(t, Var):
+            raise CompositionError(
+                f"macro '{self.name}': the constraint at {s.location} relates the states of "
+                "two steps; a macro skips the pairs of its intermediate states, so it cannot "
+                "carry it",
+                self.spec.location,
+            )
+        taken = set(self.params) | {TIME.name}
+        names = {v: fresh_name(f"{v}_c", taken) for v in rule_vars(s.rule) if v != t.name}
+        return subst_rule(rename_rule(s.rule, names), {t.name: TIME})
+
+    def _action_level(self, a: Atom) -> bool:
+        sig = Signature(a.pred, len(a.args))
+        return sig in self.domain.auxiliaries and sig not in self.domain.derived
 
     def _stage_check(self, violated: Lit, k: int) -> LocalConstraint:
         """A precondition of step ``k`` checked on the intermediate state: the constraint

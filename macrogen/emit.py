@@ -51,7 +51,7 @@ from macrogen.model import (
 )
 from macrogen.parse.dialects import Convention, MultiShot, writer_for
 from macrogen.timing import ACTION, STATE, TimeModel, analyse
-from macrogen.walk import map_atoms
+from macrogen.walk import fresh_name, map_atoms
 
 __all__ = ["emit"]
 
@@ -464,6 +464,8 @@ class _Writer:
         rules.extend(sec.comp.rules)
         for c in a.constraints:
             rules.append(Rule(None, (Lit(sec.atom), *(self._timed(b) for b in c.body))))
+        if not self.d.one_action_per_step:
+            rules.append(self._alone(sec))
         if self.multishot is None:
             lines.extend(self._text(r) for r in _unique(rules))
         else:
@@ -471,6 +473,22 @@ class _Writer:
         if show:
             lines.append(f"#show {m.name}/{len(a.params) + 1}.")
         return "\n".join(lines) + "\n"
+
+    def _alone(self, sec: _Section) -> Rule:
+        """The macro takes its step alone. The base lets several actions share a step (a
+        bound per agent, or none); a macro is its sequence only when nothing else happens
+        between its steps: another agent's action beside it would skip the sequence's
+        intermediate states, the constraints on them, and the constraints that relate two
+        actions of a step (an edge collision)."""
+        elements = []
+        named = [(a.name, a.arity) for a in self.d.actions]
+        named += [(m.name, len(m.comp.macro.schema.params)) for m in self.macros]
+        taken = set(sec.atom.vars())
+        for name, arity in named:
+            vs = tuple(Var(fresh_name(f"{_ALONE}{j + 1}", taken)) for j in range(arity))
+            elements.append(AggElem((Sym(name), *vs), (Lit(Atom(name, (*vs, T))),)))
+        step = Agg("#count", tuple(elements), right=(">", Num(1)))
+        return Rule(None, (Lit(sec.atom), step))
 
     def _parts(self, placed: list[tuple[str, Rule]]) -> list[str]:
         """Placed rules under their parts' headers, in the user's parameter names."""
@@ -490,6 +508,9 @@ class _Writer:
 
 
 # ---------------------------------------------------------------------------------------------
+
+
+_ALONE = "Y"  # the variables of the count of a step's actions (none of the macro's own)
 
 
 def _open_vars(atom: Atom, condition: Sequence[BodyLit], params: Sequence[str]) -> set[str]:

@@ -566,6 +566,9 @@ class Domain:
     # how the encoding as written differs from the internal form (a Convention of
     # macrogen.parse.dialects; typed loosely here, the model imports no stage)
     convention: object = None
+    # at most one action in any step (a bound over every action, not per agent): a macro
+    # then takes its step alone; otherwise the emitter makes it so
+    one_action_per_step: bool = True
 
     def action(self, name: str) -> ActionSchema | None:
         for a in self.actions:

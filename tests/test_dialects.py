@@ -17,7 +17,7 @@ import pytest
 from macrogen.asp import parse_program
 from macrogen.check import check
 from macrogen.cli import main
-from macrogen.errors import ClassificationError, InputError
+from macrogen.errors import ClassificationError, CompositionError, InputError
 from macrogen.model import Role
 from macrogen.parse import load_domain, read_domain_text
 from macrogen.pipeline import compile_macros
@@ -415,3 +415,70 @@ def test_the_reader_reports_every_problem_of_a_file_at_once(
     lines = capsys.readouterr().err.splitlines()
     assert [ln.split(": ")[0] for ln in lines] == [f"{path}:6:1", f"{path}:8:1"]
     assert all("reads several actions at once" in ln for ln in lines)
+
+
+# ---------------------------------------------------------------------------------------------
+# several agents in one step (asprilo's style): a macro is one agent's sequence, alone in its
+# step, its intermediate states under the encoding's state constraints
+
+
+ROBOTS = str(DATA / "agents" / "robots.lp")
+SWAP = str(DATA / "agents" / "swap.lp")
+TWO_MOVES = "macro two(R,A,B,C,D) = move(R,A,B) ; move(R,C,D).\n"
+
+
+def test_a_bound_per_agent_is_not_one_action_per_step() -> None:
+    assert not load_domain(ROBOTS).one_action_per_step
+    assert load_domain(GRIPPER).one_action_per_step
+    assert load_domain(REIFIED).one_action_per_step
+    assert load_domain(HANOI).one_action_per_step
+
+
+def _robots_macro(tmp_path: Path) -> tuple[Path, str]:
+    spec = tmp_path / "two.macros"
+    spec.write_text(TWO_MOVES)
+    out = tmp_path / "two.lp"
+    text = compile_macros(ROBOTS, str(spec)).text()
+    out.write_text(text)
+    return out, text
+
+
+def test_a_macro_of_one_robot_takes_its_step_alone_and_checks(tmp_path: Path) -> None:
+    out, _ = _robots_macro(tmp_path)
+    result = plan(str(out), SWAP, timeout=60)  # its expansion is replayed by plan itself
+    base = plan(ROBOTS, SWAP, timeout=60)
+    assert result.solved and base.solved
+    macro_steps = {s.step for s in result.steps if s.expands_to is not None}
+    assert macro_steps and result.length < base.length  # the macro saves a step
+    for s in result.steps:
+        assert s.step not in macro_steps or s.expands_to is not None  # alone in its step
+    assert check(ROBOTS, str(out), [SWAP], depth=2).exit_status in (0, 4)
+
+
+def test_without_the_collisions_on_its_intermediate_state_the_macro_is_caught(
+    tmp_path: Path,
+) -> None:
+    """The composer writes the vertex collision for the state between the macro's two
+    moves; without it one robot passes through the other, which the checker finds."""
+    out, text = _robots_macro(tmp_path)
+    collision = [ln for ln in text.splitlines() if ln.startswith(":- two(") and " < " in ln]
+    assert len(collision) == 1 and "two__position_2" in collision[0]
+    out.write_text(text.replace(collision[0] + "\n", ""))
+    assert check(ROBOTS, str(out), [SWAP], depth=2).exit_status == 1
+
+
+def test_a_constraint_over_two_states_is_refused_for_a_macro(tmp_path: Path) -> None:
+    text = (
+        Path(ROBOTS)
+        .read_text()
+        .replace(
+            ":- position(R1,X,Y,T), position(R2,X,Y,T), R1 < R2.",
+            ":- position(R,X,Y,T), position(R,X,Y,T-1), lazy(R).",
+        )
+    )
+    enc = tmp_path / "lazy.lp"
+    enc.write_text(text)
+    spec = tmp_path / "two.macros"
+    spec.write_text(TWO_MOVES)
+    with pytest.raises(CompositionError, match="relates the states of two steps"):
+        compile_macros(str(enc), str(spec))

@@ -19,7 +19,9 @@ from macrogen.plan import plan as find_plan
 __all__ = ["plan_level"]
 
 PlanSteps = list[tuple[int, clingo.Symbol]]
-Expanded = list[tuple[str, list[str], str]]  # simple action, argument texts, plan step
+# the steps of a plan in simple actions: each the actions taken together, as (simple action,
+# argument texts, the plan step it comes from)
+Expanded = list[list[tuple[str, list[str], str]]]
 
 
 def _plan_info(status: str, length: int | None, expanded: int | None) -> dict[str, Any]:
@@ -114,8 +116,7 @@ def _check_macro_plans(
         if expanded is None:
             continue
         expanded_lengths.append(len(expanded))
-        steps = [(a, args) for a, args, _ in expanded]
-        runs = c.run(c.base, steps, goal=True, kind="validate", limit=1)
+        runs = c.run_steps(c.base, _actions(expanded), goal=True, kind="validate", limit=1)
         if runs:
             for st in runs[0]:
                 s.add_state(st, "state along an expanded macro plan")
@@ -134,40 +135,54 @@ def _check_macro_plans(
     info["agree"] = not any(cx.kind == "plan" for cx in s.result.counterexamples)
 
 
+def _actions(expanded: Expanded) -> list[list[tuple[str, list[str]]]]:
+    return [[(a, args) for a, args, _ in group] for group in expanded]
+
+
 def _expand(s: Session, p: PlanSteps) -> Expanded | None:
-    """The plan in simple steps, each with the plan step it comes from."""
+    """The plan in simple steps (each the actions taken together, with the plan step they
+    come from): a macro's steps follow one another, alone in their steps."""
     maps = {m.name: m for m in s.c.maps}
-    times = [k for k, _ in p]
-    if len(set(times)) != len(times):
-        clash = next(k for k in times if times.count(k) > 1)
-        plan_difference(s, f"the macro encoding's plan takes two actions at step {clash}", p)
-        return None
-    out: Expanded = []
+    by_time: dict[int, list[clingo.Symbol]] = {}
     for k, a in p:
-        m = maps.get(a.name)
-        origin = f"step {k}, {a}"
-        if m is None:
-            out.append((a.name, [str(x) for x in a.arguments], origin))
-        else:
-            out.extend((b, args, origin) for b, args in m.expand(a.arguments))
+        by_time.setdefault(k, []).append(a)
+    out: Expanded = []
+    for k in sorted(by_time):
+        actions = by_time[k]
+        if len(actions) > 1 and (not s.c.setup.parallel or any(a.name in maps for a in actions)):
+            what = "a macro beside another action" if s.c.setup.parallel else "two actions"
+            plan_difference(s, f"the macro encoding's plan takes {what} at step {k}", p)
+            return None
+        group = []
+        for a in actions:
+            m = maps.get(a.name)
+            origin = f"step {k}, {a}"
+            if m is None:
+                group.append((a.name, [str(x) for x in a.arguments], origin))
+            else:
+                out.extend([(b, args, origin)] for b, args in m.expand(a.arguments))
+        if group:
+            out.append(group)
     return out
 
 
 def _plan_failure(s: Session, expanded: Expanded, p: PlanSteps) -> None:
     """Find the first simple step that the base rejects and report it."""
     c = s.c
-    steps = [(a, args) for a, args, _ in expanded]
-    before = [r[0] for r in c.run(c.base, [], kind="validate", limit=1)]
+    steps = _actions(expanded)
+    before = [r[0] for r in c.run_steps(c.base, [], kind="validate", limit=1)]
     for k in range(1, len(steps) + 1):
-        runs = c.run(c.base, steps[:k], kind="validate", limit=1)
+        runs = c.run_steps(c.base, steps[:k], kind="validate", limit=1)
         if not runs:
-            a, args, origin = expanded[k - 1]
+            group = expanded[k - 1]
+            a, args, origin = group[0]
             macro = origin.split(", ", 1)[1].split("(", 1)[0]
-            reason = why_not(s, (a, args), before[-1:]) if before else ""
+            reason = why_not(s, (a, args), before[-1:]) if before and len(group) == 1 else ""
+            taken = " and ".join(call(x, xs) for x, xs, _ in group)
             plan_difference(
                 s,
                 f"the base rejects the expanded macro plan at simple step {k}, "
-                f"{call(a, args)} (from plan {origin})" + (f": {reason}" if reason else ""),
+                f"{taken} (from plan {origin})" + (f": {reason}" if reason else ""),
                 p,
                 macro,
                 before[-1] if before else None,

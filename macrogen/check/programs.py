@@ -50,6 +50,7 @@ class Setup:
     schemas: tuple[ActionSchema, ...]
     options: CheckOptions
     proof: ProofReport = field(default_factory=lambda: ProofReport((), error="not run"))
+    parallel: bool = False  # the base lets several actions share a step
 
     @property
     def targets(self) -> list[Difference]:
@@ -76,14 +77,21 @@ def occ_rules(actions: dict[str, int]) -> str:
     return "\n".join(rules) + "\n"
 
 
-def steps_exactly(n: int) -> str:
-    """Exactly one action at each step 0..n-1, none elsewhere."""
+def steps_exactly(n: int, sizes: Sequence[int] | None = None) -> str:
+    """Exactly one action at each step 0..n-1 (or ``sizes[k]`` at step k), none elsewhere."""
     if n == 0:
         return f":- {P}occ(_,_).\n"
+    if sizes is None or all(x == 1 for x in sizes):
+        return (
+            f"{P}step(0..{n - 1}).\n"
+            f":- {P}step(K), #count{{ X : {P}occ(K,X) }} != 1.\n"
+            f":- {P}occ(K,_), not {P}step(K).\n"
+        )
+    facts = " ".join(f"{P}size({k},{x})." for k, x in enumerate(sizes))
     return (
-        f"{P}step(0..{n - 1}).\n"
-        f":- {P}step(K), #count{{ X : {P}occ(K,X) }} != 1.\n"
-        f":- {P}occ(K,_), not {P}step(K).\n"
+        f"{facts}\n"
+        f":- {P}size(K,N), #count{{ X : {P}occ(K,X) }} != N.\n"
+        f":- {P}occ(K,_), not {P}size(K,_).\n"
     )
 
 
@@ -245,21 +253,37 @@ class Context:
         """Trajectories (states at 0..n) of the steps ``(action, argument texts)`` executed
         from ``state`` (or the instance's initial state), with no other action; with ``goal``,
         the goal must hold at the end."""
+        return self.run_steps(
+            enc, [[s] for s in steps], state=state, goal=goal, kind=kind, limit=limit
+        )
+
+    def run_steps(
+        self,
+        enc: Encoding,
+        steps: Sequence[Sequence[tuple[str, Sequence[str]]]],
+        *,
+        state: State | None = None,
+        goal: bool = False,
+        kind: str = "replay",
+        limit: int = 1,
+    ) -> list[list[State]]:
+        """:meth:`run` with each step a set of actions taken together (a parallel base)."""
         n = len(steps)
         if state is None:
             start = enc.initial + self.inst.full
         else:
             start = self.inst.static + self.facts(state)
         rules = []
-        for k, (a, args) in enumerate(steps):
-            rules.append(f"{P}did({k}) :- {call(a, [*args, str(k)])}.")
-            rules.append(f":- not {P}did({k}).")
+        for k, group in enumerate(steps):
+            for i, (a, args) in enumerate(group):
+                rules.append(f"{P}did({k},{i}) :- {call(a, [*args, str(k)])}.")
+                rules.append(f":- not {P}did({k},{i}).")
         text = (
             enc.core
             + (enc.goal if goal else "")
             + start
             + self.occ(enc)
-            + steps_exactly(n)
+            + steps_exactly(n, [len(g) for g in steps])
             + "\n".join(rules)
             + "\n"
             + at_rules(self.fluents)

@@ -189,4 +189,13 @@ def prepare(
     else:
         kept = [a for a in base.actions if macro.actions.get(a) == base.actions[a]]
         proof = prove(domain, macro_domain, maps, kept)
-    return Setup(base, macro, fluents, tuple(maps), tuple(domain.actions), options, proof)
+    return Setup(
+        base,
+        macro,
+        fluents,
+        tuple(maps),
+        tuple(domain.actions),
+        options,
+        proof,
+        parallel=not domain.one_action_per_step,
+    )

@@ -36,6 +36,7 @@ from macrogen.errors import ClassificationError
 from macrogen.model import ActionSchema, Choice, Domain, Role, Signature, Statement
 from macrogen.parse.actions import action_schema
 from macrogen.parse.dialects import Convention, normalize
+from macrogen.parse.dialects.samestep import one_action_per_step
 from macrogen.parse.directives import read_directives
 from macrogen.parse.effects import with_effects
 from macrogen.parse.frames import Frame, find_frames
@@ -221,4 +222,5 @@ def _domain(rd: Reading, actions: list[ActionSchema], convention: Convention) ->
         derived=tuple(Signature(n, a) for n, a in derived),
         time_pred=tm.time_pred,
         convention=convention,
+        one_action_per_step=one_action_per_step(rd.parsed, tm),
     )

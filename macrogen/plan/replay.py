@@ -54,20 +54,31 @@ def replay(
 def replay_expansion(
     program: Program, steps: Sequence[PlanStep], constants: Sequence[str] = ()
 ) -> bool:
-    """Replay a macro plan's expansion into simple actions on the same encoding, one simple
-    action per step (macros of one step in the order they were found). False when the
-    encoding has no choice rules for the simple actions (macros only): nothing to replay on.
-    """
+    """Replay a macro plan's expansion into simple actions on the same encoding: a macro's
+    simple actions one per step, the simple actions of a step together (where the encoding
+    lets several share a step). False when the encoding has no choice rules for the simple
+    actions (macros only): nothing to replay on."""
     simple = {n for n, _ in program.actions if n not in program.macros}
     expanded: list[tuple[str, tuple[clingo.Symbol, ...], int]] = []
     t = 0
+    by_step: dict[int, list[PlanStep]] = {}
     for step in steps:
-        parts = step.expands_to if step.expands_to is not None else ((step.action, step.args),)
-        for action, args in parts:
-            if action not in simple:
-                return False
-            expanded.append((action, tuple(_symbol(a) for a in args), t))
-            t += 1
+        by_step.setdefault(step.step, []).append(step)
+    for k in sorted(by_step):
+        together = False
+        for step in by_step[k]:
+            if step.expands_to is None:
+                if step.action not in simple:
+                    return False
+                expanded.append((step.action, tuple(_symbol(a) for a in step.args), t))
+                together = True
+                continue
+            for action, args in step.expands_to:
+                if action not in simple:
+                    return False
+                expanded.append((action, tuple(_symbol(a) for a in args), t))
+                t += 1
+        t += together
     replay(program, expanded, t, constants)
     return True
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from macrogen.asp import Parsed
 from macrogen.errors import ClassificationError, Collector
-from macrogen.model import POS, Agg, Atom, BinOp, Choice, Lit, Num, Rule, simplify
+from macrogen.model import POS, Agg, Atom, BinOp, Choice, Cmp, Lit, Num, Rule, simplify, term_vars
 from macrogen.parse.dialects.common import rewritten
 from macrogen.timing import Key, TimeModel, key, offset_in
 from macrogen.walk import body_atoms
@@ -77,17 +77,23 @@ def one_action_per_step(parsed: Parsed, tm: TimeModel) -> bool:
     or through a registry ``r(T, a(..))``) and allows at most one."""
     actions = set(tm.actions)
     registries = _registries(parsed, tm)
-    for s in parsed.statements:
+    for i, s in enumerate(parsed.statements):
         rule = s.rule
         if rule is None:
             continue
         head = rule.head
+        step_only = _global_vars(rule) - {tm.rule_var.get(i)}
         if isinstance(head, Choice) and head.upper is not None and head.upper == Num(1):
-            if {key(e.lit.atom) for e in head.elements} >= actions:
+            if {key(e.lit.atom) for e in head.elements} >= actions and not any(
+                set(e.lit.atom.vars()) & step_only for e in head.elements
+            ):
                 return True
         if head is None:
             for b in rule.body:
-                if isinstance(b, Agg) and b.sign == POS and _at_most_one(b):
+                # a count per agent (`#count{ D : move(R,D,T) } > 1, robot(R)`) is not one
+                # per step: a variable of the counted atoms bound outside the aggregate
+                per_agent = any(set(a.vars()) & step_only for a, _ in body_atoms(b))
+                if isinstance(b, Agg) and b.sign == POS and _at_most_one(b) and not per_agent:
                     counted = {key(a) for a, _ in body_atoms(b)}
                     covered = {k for k in actions if k in counted}
                     for r, acts in registries.items():
@@ -96,6 +102,17 @@ def one_action_per_step(parsed: Parsed, tm: TimeModel) -> bool:
                     if covered >= actions:
                         return True
     return False
+
+
+def _global_vars(rule: Rule) -> set[str]:
+    """Variables of the rule body outside its aggregates and choice elements."""
+    out: set[str] = set()
+    for b in rule.body:
+        if isinstance(b, Lit):
+            out.update(b.atom.vars())
+        elif isinstance(b, Cmp):
+            out.update(v for t in (b.left, b.right) for v in term_vars(t))
+    return out
 
 
 def _at_most_one(agg: Agg) -> bool:
