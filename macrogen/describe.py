@@ -148,6 +148,7 @@ def domain_json(domain: Domain) -> dict[str, Any]:
         "auxiliaries": [str(x) for x in domain.auxiliaries],
         "horizon": domain.horizon,
         "convention": str(domain.convention or "internal"),
+        "one_action_per_step": domain.one_action_per_step,
     }
 
 
@@ -187,5 +188,6 @@ def domain_text(domain: Domain) -> str:
         + (", ".join(str(x) for x in domain.auxiliaries) or "-")
         + f"\nhorizon      {domain.horizon or '-'}"
         + f"\nconvention   {domain.convention or 'internal'}"
+        + ("" if domain.one_action_per_step else "\nper step     several actions (a macro alone)")
     )
     return "\n\n".join(parts) + "\n"

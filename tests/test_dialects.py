@@ -304,6 +304,31 @@ def test_the_studys_hand_written_maes_is_not_its_sequences(tmp_path: Path) -> No
     assert grasp and any("in_centre(3) holds" in (c.parted or "") for c in grasp)
 
 
+@needs_study
+def test_check_on_the_command_line_takes_the_studys_spec_with_its_unused_joint(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """`compose` refuses a parameter that no step uses; `check` compares it over all of its
+    values, so the command's own look at the spec must not refuse it."""
+    enc = STUDY / "encodings"
+    spec = Path(__file__).parent / "data" / "dialects" / "study.macros"
+    words = [
+        "check",
+        str(enc / "saes_encoding_only_single.asp"),
+        str(enc / "maes_encoding_only_macros.asp"),
+        "--instances",
+        str(STUDY / "instances" / "extended" / "4_4" / "p_4_4-n1.asp"),
+        "--spec",
+        str(spec),
+        "--depth",
+        "1",
+        "--no-plan-level",
+    ]
+    assert main(words) == 1
+    out = capsys.readouterr().out
+    assert "NOT EQUIVALENT" in out and "linkToCentral_Grasp(3,4,chk__any,3," in out
+
+
 # ---------------------------------------------------------------------------------------------
 # reified fluents and actions (holds(on(X,Y),T), occurs(move(X,Y),T)), the action at t
 # reading t-1, one generic choice over action/1, deletes through del/2

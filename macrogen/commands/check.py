@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -29,10 +30,13 @@ from macrogen.check.proof import ProofReport, ProofStatus
 from macrogen.check.report import Verdict
 from macrogen.commands._limits import refuse_huge_horizon, refuse_wrapped_integers
 from macrogen.commands._options import MAX_HORIZON, integer, seconds
-from macrogen.errors import InputError, MacrogenError, SourceLocation
+from macrogen.compose import compose_all
+from macrogen.errors import InputError, MacrogenError, SourceLocation, SpecError
+from macrogen.model import term_vars
 from macrogen.mutants import OPERATORS, MutantResult, SweepResult, sweep
-from macrogen.pipeline import compile_macros
+from macrogen.parse import load_domain
 from macrogen.plan import load_program
+from macrogen.spec import MacroSpec, read_spec
 
 __all__ = ["register", "render", "render_sweep", "run"]
 
@@ -214,7 +218,25 @@ def _refuse_misread(args: argparse.Namespace) -> None:
                 "expected a file (--spec), found a directory", SourceLocation(args.spec)
             )
         # the spec's macros must compose over the base: say what compose says, at its place
-        compile_macros(args.base, args.spec)
+        _compose_spec(args.base, args.spec)
+
+
+def _compose_spec(base: str, spec: str) -> None:
+    """Compose the spec's macros over the base, each without the parameters that no step
+    uses: the checker compares such a parameter over all of its values (the study's
+    hand-written ``linkToCentral_Grasp`` tests a joint its steps never mention), where
+    ``compose`` would refuse it."""
+    specs = read_spec(spec)
+    if not specs:
+        raise SpecError("the specification defines no macro", SourceLocation(spec))
+    compose_all(load_domain(base), [_used_params_only(m) for m in specs])
+
+
+def _used_params_only(m: MacroSpec) -> MacroSpec:
+    if m.params is None or any(s.args is None for s in m.steps):
+        return m
+    used = {v for s in m.steps for a in s.args or () for v in term_vars(a)}
+    return replace(m, params=tuple(p for p in m.params if p in used))
 
 
 def run(args: argparse.Namespace) -> int:
