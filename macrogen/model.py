@@ -15,7 +15,7 @@ writes them back out.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Union
@@ -38,6 +38,7 @@ __all__ = [
     "CondLit",
     "Domain",
     "Effect",
+    "Expansion",
     "Fn",
     "Interval",
     "Lit",
@@ -511,6 +512,41 @@ class Step:
 
 
 @dataclass(frozen=True)
+class Expansion:
+    """What a macro action stands for, and the map back from it to the simple actions: its
+    parameters (the macro atom's argument order, time excluded) and its steps, whose
+    arguments are written in those parameters (another variable is existential; ``_`` is a
+    fresh one). The ``%@macro`` comments of a macro encoding are its serialised form."""
+
+    name: str
+    params: tuple[str, ...]
+    steps: tuple[Step, ...]
+    location: SourceLocation | None = field(default=None, compare=False)
+
+    def map_back(self, values: Sequence[Term]) -> tuple[Step, ...]:
+        """The simple steps of one occurrence of the macro with arguments ``values``."""
+        binding = dict(zip(self.params, values, strict=True))
+
+        def bound(t: Term) -> Term | None:
+            return binding.get(t.name) if isinstance(t, Var) and not t.is_wild else None
+
+        return tuple(
+            Step(s.action, tuple(simplify(map_terms(a, bound)) for a in s.args)) for s in self.steps
+        )
+
+    @property
+    def unused(self) -> tuple[int, ...]:
+        """Positions of the parameters that no step uses (the sequence leaves them free)."""
+        seen = {v for s in self.steps for a in s.args for v in term_vars(a)}
+        return tuple(i for i, p in enumerate(self.params) if p not in seen)
+
+    def text(self) -> str:
+        """``name(P,..) = a(..) ; b(..)``: the macro language, bindings explicit."""
+        head = f"{self.name}({','.join(self.params)})" if self.params else self.name
+        return f"{head} = {' ; '.join(str(s) for s in self.steps)}"
+
+
+@dataclass(frozen=True)
 class MacroSchema:
     """A composed macro: an action schema plus where it came from.
 
@@ -530,10 +566,13 @@ class MacroSchema:
     def name(self) -> str:
         return self.schema.name
 
+    @property
+    def expansion(self) -> Expansion:
+        return Expansion(self.name, self.schema.params, self.steps, self.schema.location)
+
     def spec_text(self) -> str:
         """The macro in the macro language, bindings explicit (used in emitted comments)."""
-        head = f"{self.name}({','.join(self.schema.params)})" if self.schema.params else self.name
-        return f"macro {head} = {' ; '.join(str(s) for s in self.steps)}."
+        return f"macro {self.expansion.text()}."
 
 
 # ---------------------------------------------------------------------------------------------

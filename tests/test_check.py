@@ -510,6 +510,16 @@ def test_cli_time_out_is_status_3(capsys: pytest.CaptureFixture[str], dropped_fr
     assert status == 3 and "TIME OUT" in out
 
 
+def test_cli_time_out_before_any_transition_is_status_3_not_an_error(
+    capsys: pytest.CaptureFixture[str], dropped_free: str
+) -> None:
+    """A deadline that passes before the first macro transition is compared (a loaded
+    machine) is a time out, never "no macro transition could be compared"."""
+    hard = str(DATA / "bench" / "5_4" / "instance_02.lp")
+    status, out, _ = _cli(capsys, SAES, dropped_free, "--instances", hard, "--timeout", "0.001")
+    assert status == 3 and "TIME OUT" in out
+
+
 def test_cli_a_proof_is_not_undone_by_a_time_out(capsys: pytest.CaptureFixture[str]) -> None:
     hard = str(DATA / "bench" / "5_4" / "instance_02.lp")
     status, out, _ = _cli(capsys, SAES, MAES, "--instances", hard, "--timeout", "2")

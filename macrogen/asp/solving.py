@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import clingo
 
 from macrogen.errors import EncodingSyntaxError, InputError, SourceLocation
+from macrogen.model import Fn, Num, Str, Sym, Term, UnOp
 
 __all__ = [
     "Deadline",
@@ -27,6 +28,7 @@ __all__ = [
     "control",
     "ground",
     "solve",
+    "term_of",
 ]
 
 Part = tuple[str, list[clingo.Symbol]]
@@ -161,3 +163,20 @@ def solve(ctl: clingo.Control, deadline: Deadline, budget: float | None = None) 
     if result.unsatisfiable:
         return Outcome("unsat")
     return Outcome("timeout")
+
+
+def term_of(sym: clingo.Symbol) -> Term:
+    """A symbol of an answer set as a term of the model (``-a`` a unary minus)."""
+    if sym.type == clingo.SymbolType.Number:
+        return Num(sym.number)
+    if sym.type == clingo.SymbolType.String:
+        return Str(sym.string)
+    if sym.type == clingo.SymbolType.Function:
+        plain = clingo.Function(sym.name, sym.arguments) if sym.negative else sym
+        term = (
+            Fn(plain.name, tuple(term_of(a) for a in plain.arguments))
+            if plain.arguments
+            else Sym(plain.name)
+        )
+        return UnOp("-", term) if sym.negative else term
+    return Sym(str(sym))  # #inf, #sup: clingo's own spelling

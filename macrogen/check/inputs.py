@@ -13,10 +13,9 @@ import clingo.ast as A
 
 from macrogen.asp import PASSING_KINDS, SourceStatement, parse_program
 from macrogen.errors import InputError, SourceLocation
-from macrogen.model import Atom, Num
+from macrogen.model import Atom, Expansion, Num
 from macrogen.parse.dialects import Convention, apply
 from macrogen.plan import Program, load_program
-from macrogen.spec import MacroExpansion
 from macrogen.timing import TimeModel, atoms_of, key, offset_in
 
 __all__ = ["Encoding", "Fluent", "Instance", "instance_paths", "read_encoding", "read_instance"]
@@ -66,7 +65,7 @@ class Encoding:
     core: str  # everything but goal, #show and initial-state rules
     initial: str
     goal: str
-    macros: dict[str, MacroExpansion]  # its %@macro directives
+    macros: dict[str, Expansion]  # its %@macro directives
     # how it is written (instances are read in the same convention) and its time model
     convention: Convention = field(default_factory=Convention)
     tm: TimeModel | None = None

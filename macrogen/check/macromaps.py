@@ -13,9 +13,10 @@ from dataclasses import dataclass
 
 import clingo
 
+from macrogen.asp.solving import term_of
 from macrogen.errors import SourceLocation, SpecError
-from macrogen.model import Domain, Fn, Term, Var, term_vars
-from macrogen.spec import MacroExpansion, MacroSpec, read_spec
+from macrogen.model import Domain, Expansion, Step, Term, Var, term_vars
+from macrogen.spec import MacroSpec, read_spec
 
 __all__ = ["MacroMap", "call", "macro_maps"]
 
@@ -27,23 +28,49 @@ def call(name: str, args: Sequence[str]) -> str:
 
 @dataclass(frozen=True)
 class MacroMap:
-    """What a macro action stands for: its parameters (the macro atom's argument order,
-    time excluded) and its simple steps, whose arguments are written in those parameters
-    (other variables are existential; ``_`` is a fresh one)."""
+    """A macro of the macro encoding with what it stands for (its
+    :class:`~macrogen.model.Expansion`) and where that was said (``source``)."""
 
-    name: str
-    params: tuple[str, ...]
-    steps: tuple[tuple[str, tuple[Term, ...]], ...]
+    expansion: Expansion
     source: str
-    location: SourceLocation | None = None
+
+    @staticmethod
+    def of(
+        name: str,
+        params: Sequence[str],
+        steps: Sequence[tuple[str, Sequence[Term]]],
+        source: str,
+        location: SourceLocation | None = None,
+    ) -> MacroMap:
+        walk = tuple(Step(a, tuple(ts)) for a, ts in steps)
+        return MacroMap(Expansion(name, tuple(params), walk, location), source)
+
+    @staticmethod
+    def of_expansion(m: Expansion) -> MacroMap:
+        return MacroMap(m, f"%@macro {m.location}")
+
+    @property
+    def name(self) -> str:
+        return self.expansion.name
+
+    @property
+    def params(self) -> tuple[str, ...]:
+        return self.expansion.params
+
+    @property
+    def location(self) -> SourceLocation | None:
+        return self.expansion.location
+
+    @property
+    def steps(self) -> tuple[tuple[str, tuple[Term, ...]], ...]:
+        return tuple((s.action, s.args) for s in self.expansion.steps)
 
     @property
     def unused(self) -> tuple[int, ...]:
         """Positions of the parameters that no step uses: the sequence leaves them free, so
         the macro is compared for all of their values at once (the study's
         ``linkToCentral_Grasp`` tests a joint ``J1`` that its steps never mention)."""
-        seen = {v for _, args in self.steps for a in args for v in term_vars(a)}
-        return tuple(i for i, p in enumerate(self.params) if p not in seen)
+        return self.expansion.unused
 
     def text(self) -> str:
         head = f"{self.name}({','.join(self.params)})" if self.params else self.name
@@ -52,30 +79,16 @@ class MacroMap:
 
     def expand(self, args: Sequence[clingo.Symbol]) -> list[tuple[str, list[str]]]:
         """The simple steps of the macro with arguments ``args``, as clingo texts (an
-        existential argument stays a variable)."""
-        binding = dict(zip(self.params, args, strict=True))
-        return [(a, [_term_text(t, binding) for t in ts]) for a, ts in self.steps]
-
-    @staticmethod
-    def of_expansion(m: MacroExpansion) -> MacroMap:
-        return MacroMap(
-            m.name, tuple(m.params), tuple(m.steps), f"%@macro {m.location}", m.location
-        )
-
-
-def _term_text(t: Term, binding: dict[str, clingo.Symbol]) -> str:
-    if isinstance(t, Var) and not t.is_wild and t.name in binding:
-        return str(binding[t.name])
-    if isinstance(t, Fn):  # a pattern over reified actions: move(X,Y)
-        return f"{t.name}({','.join(_term_text(a, binding) for a in t.args)})"
-    return str(t)
+        existential argument stays a variable): the expansion's map back."""
+        back = self.expansion.map_back([term_of(a) for a in args])
+        return [(s.action, [str(t) for t in s.args]) for s in back]
 
 
 def macro_maps(
     base_domain: Domain,
     base_actions: dict[str, int],
     macro_actions: dict[str, int],
-    directives: dict[str, MacroExpansion],
+    directives: dict[str, Expansion],
     spec: str | None,
     macro_domain: Domain | None = None,
     allow_unused: bool = False,
@@ -168,13 +181,13 @@ def _from_spec(spec: MacroSpec, table: dict[str, MacroSpec], domain: Domain) -> 
     where = f"spec {spec.location}"
     if spec.params is not None and all(s.args is not None for s in spec.steps):
         steps = _flatten(spec, table, {}, [])
-        return MacroMap(spec.name, tuple(spec.params), tuple(steps), where, spec.location)
+        return MacroMap.of(spec.name, spec.params, steps, where, spec.location)
     # bindings left to infer: the spec means what the composer infers from it
     from macrogen.compose import compose
 
     m = compose(domain, spec, table).macro
     inferred = tuple((st.action, tuple(st.args)) for st in m.steps)
-    return MacroMap(
+    return MacroMap.of(
         spec.name, tuple(m.schema.params), inferred, f"{where} (bindings inferred)", spec.location
     )
 

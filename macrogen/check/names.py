@@ -166,4 +166,4 @@ def infer_map(
         for st in comp.steps
     )
     source = f"inferred from its name: {' ; '.join(seq)} (bindings inferred)"
-    return MacroMap(name, tuple(schema.params), steps, source, location)
+    return MacroMap.of(name, tuple(schema.params), steps, source, location)

@@ -147,6 +147,8 @@ def _refuse_nothing_compared(
             SourceLocation(macro_file),
         )
     macro_states = sum(s.transitions for s in summaries.values() if s.kind == "macro")
+    if any(r.status == "timeout" for r in results):
+        return  # the time ran out before a macro could be compared: TIME OUT, not an error
     if macro_states == 0 and not any(r.differences for r in results):
         raise InputError(
             "no macro transition could be compared on these instances (no state met applies "

@@ -6,11 +6,11 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 from macrogen.asp import PASSING_KINDS, Parsed, check_safety, parse_program
 from macrogen.errors import InputError, SourceLocation
 from macrogen.fileio import read_text
+from macrogen.model import Expansion
 from macrogen.parse.dialects import Back, Convention, normalize
 from macrogen.timing import Key, TimeModel, analyse
 
@@ -29,7 +29,7 @@ class Program:
     actions: dict[Key, int]  # action -> position of its time argument (the last)
     convention: Convention
     original: Parsed
-    macros: dict[str, Any] = field(default_factory=dict)  # name -> spec.MacroExpansion
+    macros: dict[str, Expansion] = field(default_factory=dict)  # from its %@macro comments
 
     @property
     def files(self) -> list[str]:
@@ -75,7 +75,7 @@ def load_program(
     from macrogen.spec import macro_directives  # the macro language is only needed here
 
     macros = macro_directives(original)
-    extra = {(m.name, m.arity + 1) for m in macros.values()}
+    extra = {(m.name, len(m.params) + 1) for m in macros.values()}
     parsed, convention = normalize(original, dialects, lambda p: analyse(p, extra))
     tm = analyse(parsed, extra)
     if tm.horizon is None:

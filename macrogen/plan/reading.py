@@ -6,10 +6,12 @@ from collections.abc import Sequence
 
 import clingo
 
+from macrogen.asp.solving import term_of
+from macrogen.model import Num, Str, Sym, Term
 from macrogen.plan.program import Program
 from macrogen.plan.result import PlanStep, Value
 
-__all__ = ["compress", "read_plan", "value"]
+__all__ = ["compress", "read_plan", "value", "value_of"]
 
 
 def value(sym: clingo.Symbol) -> Value:
@@ -20,6 +22,17 @@ def value(sym: clingo.Symbol) -> Value:
     if sym.type == clingo.SymbolType.Function and not sym.arguments and not sym.negative:
         return sym.name
     return str(sym)
+
+
+def value_of(t: Term) -> Value:
+    """A ground term as a plan's value, spelled as :func:`value` spells its symbol."""
+    if isinstance(t, Num):
+        return t.value
+    if isinstance(t, Str):
+        return t.value
+    if isinstance(t, Sym):
+        return t.name
+    return str(t)
 
 
 def read_plan(program: Program, atoms: Sequence[clingo.Symbol], horizon: int) -> list[PlanStep]:
@@ -35,9 +48,13 @@ def read_plan(program: Program, atoms: Sequence[clingo.Symbol], horizon: int) ->
         t = sym.arguments[pos]
         if t.type != clingo.SymbolType.Number or not 0 <= t.number < horizon:
             continue
-        args = tuple(value(a) for i, a in enumerate(sym.arguments) if i != pos)
+        rest = [a for i, a in enumerate(sym.arguments) if i != pos]
+        args = tuple(value(a) for a in rest)
         macro = program.macros.get(sym.name)
-        expands = macro.expand(args) if macro is not None else None
+        expands = None
+        if macro is not None:
+            steps_back = macro.map_back([term_of(a) for a in rest])
+            expands = tuple((s.action, tuple(map(value_of, s.args))) for s in steps_back)
         steps.append(PlanStep(t.number, sym.name, args, expands))
     steps.sort(key=lambda s: (s.step, s.action, s.args))
     return steps

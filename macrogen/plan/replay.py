@@ -13,10 +13,10 @@ from collections.abc import Sequence
 
 import clingo
 
-from macrogen.asp.solving import Deadline, Messages, control, ground, solve
+from macrogen.asp.solving import Deadline, Messages, control, ground, solve, term_of
 from macrogen.errors import PlanError
 from macrogen.incremental import QUERY
-from macrogen.model import Atom, Fn, Num, Str, Sym, Term
+from macrogen.model import Atom, Num
 from macrogen.plan.program import Program
 from macrogen.plan.result import PlanStep, Value
 
@@ -38,7 +38,7 @@ def replay(
     back = program.back()
     planned = []
     for name, args, step in atoms:
-        internal = Atom(name, (*map(_term, args), Num(step)))
+        internal = Atom(name, (*map(term_of, args), Num(step)))
         planned.append(str(back.atom(internal)))
     outcome = _solve(program, planned, horizon, constants)
     if outcome != "sat":
@@ -138,16 +138,6 @@ def _with_time_facts(program: Program, steps: int) -> str:
         else:
             out.append(s.text)
     return "\n".join(out) + "\n"
-
-
-def _term(sym: clingo.Symbol) -> Term:
-    if sym.type == clingo.SymbolType.Number:
-        return Num(sym.number)
-    if sym.type == clingo.SymbolType.String:
-        return Str(sym.string)
-    if sym.type == clingo.SymbolType.Function and not sym.arguments and not sym.negative:
-        return Sym(sym.name)
-    return Fn(("-" if sym.negative else "") + sym.name, tuple(map(_term, sym.arguments)))
 
 
 def _symbol(v: Value) -> clingo.Symbol:

@@ -5,7 +5,6 @@
 """
 
 from macrogen.spec.transform import (
-    MacroExpansion,
     MacroSpec,
     SpecStep,
     macro_directives,
@@ -14,7 +13,6 @@ from macrogen.spec.transform import (
 )
 
 __all__ = [
-    "MacroExpansion",
     "MacroSpec",
     "SpecStep",
     "macro_directives",

@@ -12,9 +12,9 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
 
 from macrogen.errors import SourceLocation, SpecError
 from macrogen.fileio import read_text
-from macrogen.model import WILD, Fn, Num, Str, Sym, Term, Var
+from macrogen.model import WILD, Expansion, Fn, Num, Step, Str, Sym, Term, Var
 
-__all__ = ["MacroExpansion", "MacroSpec", "SpecStep", "macro_directives", "parse_spec", "read_spec"]
+__all__ = ["MacroSpec", "SpecStep", "macro_directives", "parse_spec", "read_spec"]
 
 
 @dataclass(frozen=True)
@@ -171,56 +171,11 @@ def read_spec(path: str) -> list[MacroSpec]:
 # ---------------------------------------------------------------------------------------------
 # the %@macro directives of emitted encodings: how a macro step expands into simple steps
 
-Value = int | str
 
-
-@dataclass(frozen=True)
-class MacroExpansion:
-    name: str
-    params: tuple[str, ...]
-    steps: tuple[tuple[str, tuple[Term, ...]], ...]
-    location: SourceLocation
-
-    @property
-    def arity(self) -> int:
-        return len(self.params)
-
-    def expand(
-        self, values: Sequence[Value], _atoms: object = None, _when: int = 0
-    ) -> tuple[tuple[str, tuple[Value, ...]], ...]:
-        """The simple steps of one occurrence of the macro with arguments ``values``."""
-        binding = dict(zip(self.params, values, strict=True))
-        out = []
-        for action, args in self.steps:
-            out.append((action, tuple(_value(a, binding) for a in args)))
-        return tuple(out)
-
-
-def _value(term: Term, binding: dict[str, Value]) -> Value:
-    if isinstance(term, Var):
-        return binding[term.name]
-    if isinstance(term, Num):
-        return term.value
-    if isinstance(term, Sym):
-        return term.name
-    if isinstance(term, Str):
-        return term.value
-    if isinstance(term, Fn):
-        # a pattern over reified actions (`move(X,Y)`): its value is the term in clingo's
-        # spelling, as the plan reader gives a function symbol (plan.reading.value)
-        return f"{term.name}({','.join(_spelled(a, binding) for a in term.args)})"
-    raise SpecError(f"cannot expand the argument {term}")
-
-
-def _spelled(term: Term, binding: dict[str, Value]) -> str:
-    """An argument inside a function term, in clingo's spelling: a string written in the
-    spec keeps its quotes; a value bound from a plan is a number, a constant or a term."""
-    return str(term) if isinstance(term, Str) else str(_value(term, binding))
-
-
-def macro_directives(parsed: Any) -> dict[str, MacroExpansion]:
-    """The ``%@macro`` directives of a parsed program (see :mod:`macrogen.asp`)."""
-    out: dict[str, MacroExpansion] = {}
+def macro_directives(parsed: Any) -> dict[str, Expansion]:
+    """The ``%@macro`` directives of a parsed program (see :mod:`macrogen.asp`): each the
+    serialised :class:`~macrogen.model.Expansion` of a macro of the encoding."""
+    out: dict[str, Expansion] = {}
     for d in parsed.directives:
         if d.kind != "macro":
             continue
@@ -240,10 +195,10 @@ def macro_directives(parsed: Any) -> dict[str, MacroExpansion]:
                         "parameter of the macro",
                         d.location,
                     )
-        out[spec.name] = MacroExpansion(
+        out[spec.name] = Expansion(
             spec.name,
             spec.params,
-            tuple((s.action, tuple(s.args or ())) for s in spec.steps),
+            tuple(Step(s.action, tuple(s.args or ())) for s in spec.steps),
             d.location,
         )
     return out

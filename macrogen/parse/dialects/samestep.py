@@ -129,15 +129,31 @@ def _at_most_one(agg: Agg) -> bool:
 
 
 def _registries(parsed: Parsed, tm: TimeModel) -> dict[Key, set[Key]]:
-    """Predicates derived from one action each (``action(T, a(X,T)) :- a(X,T).``)."""
+    """Predicates derived from one action each (``action(T, a(X,T)) :- a(X,T).``), or from
+    one such predicate (the lift's ``did(T,X) :- moving(T,X).``), with their actions."""
     out: dict[Key, set[Key]] = {}
-    for s in parsed.statements:
-        rule = s.rule
-        if rule is None or not isinstance(rule.head, Atom):
-            continue
-        acts = _actions_in(rule, tm)
-        if len(acts) == 1:
-            out.setdefault(key(rule.head), set()).add(key(acts[0]))
+    changed = True
+    while changed:  # to the fixpoint: a registry of a registry is one too
+        changed = False
+        for s in parsed.statements:
+            rule = s.rule
+            if rule is None or not isinstance(rule.head, Atom):
+                continue
+            read = [
+                b.atom
+                for b in rule.body
+                if isinstance(b, Lit)
+                and b.sign == POS
+                and (key(b.atom) in tm.actions or key(b.atom) in out)
+            ]
+            if len(read) != 1:
+                continue
+            r = key(read[0])
+            acts = {r} if r in tm.actions else out[r]
+            known = out.setdefault(key(rule.head), set())
+            if not acts <= known:
+                known |= acts
+                changed = True
     return out
 
 
