@@ -27,6 +27,7 @@ __all__ = [
     "clingo_error",
     "control",
     "ground",
+    "models",
     "solve",
     "term_of",
 ]
@@ -163,6 +164,31 @@ def solve(ctl: clingo.Control, deadline: Deadline, budget: float | None = None) 
     if result.unsatisfiable:
         return Outcome("unsat")
     return Outcome("timeout")
+
+
+def models(
+    ctl: clingo.Control, deadline: Deadline, *, shown: bool = True
+) -> list[list[clingo.Symbol]]:
+    """Every model's atoms (the shown ones, else all), in clingo's order; :class:`Expired`
+    when the deadline passes first."""
+    out: list[list[clingo.Symbol]] = []
+    t0 = time.monotonic()
+    try:
+        with ctl.solve(yield_=True, async_=True) as handle:
+            while True:
+                handle.resume()
+                left = deadline.left()
+                if (left is not None and left <= 0) or not (
+                    handle.wait(left) if left is not None else handle.wait()
+                ):
+                    handle.cancel()
+                    raise Expired
+                model = handle.model()
+                if model is None:
+                    return out
+                out.append(model.symbols(shown=True) if shown else model.symbols(atoms=True))
+    finally:
+        deadline.solve_s += time.monotonic() - t0
 
 
 def term_of(sym: clingo.Symbol) -> Term:

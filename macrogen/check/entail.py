@@ -21,6 +21,8 @@ from collections.abc import Sequence
 
 import clingo
 
+from macrogen.asp.solving import Deadline, Messages, control, ground, models
+from macrogen.errors import EncodingSyntaxError
 from macrogen.model import (
     POS,
     Atom,
@@ -192,12 +194,13 @@ def entails(
         + "\n".join(_premise_facts(premise))
         + f"\nchk__ok :- {', '.join(body)}.\n#show chk__ok/0.\n"
     )
-    ctl = clingo.Control(["--models=1"], logger=lambda _c, _m: None)
+    messages = Messages()
+    deadline = Deadline(None)  # a program of a few rules and facts, solved at once
+    ctl = control(["--models=1"], messages)
     try:
         ctl.add("base", [], program)
-        ctl.ground([("base", [])])
-    except RuntimeError:
-        return False
-    found: list[bool] = []
-    ctl.solve(on_model=lambda m: found.append(m.contains(clingo.Function("chk__ok"))))
-    return bool(found and found[0])
+        ground(ctl, [("base", [])], deadline, messages)
+    except (RuntimeError, EncodingSyntaxError):
+        return False  # a premise clingo cannot ground proves nothing
+    found = models(ctl, deadline)
+    return bool(found) and clingo.Function("chk__ok") in found[0]

@@ -3,8 +3,7 @@ its plans, perturbed states, targeted states; transitions compared at every stat
 
 from __future__ import annotations
 
-import time
-
+from macrogen.asp.solving import Deadline
 from macrogen.check.planlevel import plan_level
 from macrogen.check.programs import Setup
 from macrogen.check.report import InstanceResult
@@ -18,8 +17,7 @@ __all__ = ["check_instance"]
 
 def check_instance(setup: Setup, instance: str, deadline_left: float | None) -> InstanceResult:
     """Check ``instance`` within ``deadline_left`` seconds (a worker process runs this)."""
-    deadline = None if deadline_left is None else time.monotonic() + deadline_left
-    return _run(Session(setup, instance, deadline))
+    return _run(Session(setup, instance, Deadline(deadline_left)))
 
 
 def _run(s: Session) -> InstanceResult:

@@ -19,6 +19,7 @@ from typing import Any
 
 import clingo
 
+from macrogen.asp.solving import Deadline
 from macrogen.check.inputs import Encoding, Fluent, read_instance
 from macrogen.check.macromaps import MacroMap, call
 from macrogen.check.proof import Difference, ProofReport
@@ -143,7 +144,7 @@ ANY = f"{P}any"  # stands for every value of a parameter that no step of its mac
 class Context:
     """Everything one instance's checks need: both encodings, the macros, the fluents."""
 
-    def __init__(self, setup: Setup, instance: str, deadline: float | None) -> None:
+    def __init__(self, setup: Setup, instance: str, deadline: Deadline) -> None:
         self.setup = setup
         fluent_keys = {(f.name, f.arity + 1) for f in setup.fluents}
         self.base = setup.base

@@ -8,6 +8,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
+from macrogen.asp.solving import Deadline
 from macrogen.check.programs import Context, Setup
 from macrogen.check.report import Counterexample, InstanceResult, MacroSummary
 from macrogen.check.solver import Key2, State, Stop
@@ -18,7 +19,7 @@ __all__ = ["Session"]
 class Session:
     """One instance's check in progress (see :mod:`macrogen.check.instance`)."""
 
-    def __init__(self, setup: Setup, instance: str, deadline: float | None) -> None:
+    def __init__(self, setup: Setup, instance: str, deadline: Deadline) -> None:
         self.c = Context(setup, instance, deadline)
         self.o = setup.options
         self.result = InstanceResult(instance)

@@ -14,7 +14,8 @@ from typing import Any
 
 import clingo
 
-from macrogen.errors import InputError
+from macrogen.asp.solving import Deadline, Expired, Messages, control, ground, models
+from macrogen.errors import EncodingSyntaxError, InputError
 from macrogen.model import Atom, Num, Str, Sym, Var
 
 __all__ = [
@@ -44,8 +45,7 @@ Key2 = tuple[str, tuple[clingo.Symbol, ...]]  # an action or macro and its argum
 P = "chk__"
 
 
-class Timeout(Exception):
-    pass
+Timeout = Expired  # one deadline, one exception, for every stage (macrogen.asp.solving)
 
 
 class Stop(Exception):
@@ -53,48 +53,32 @@ class Stop(Exception):
 
 
 class Solver:
-    """clingo calls with a deadline, counted and timed by kind."""
+    """clingo calls through the one clingo edge, under the check's :class:`Deadline`,
+    counted and timed by kind."""
 
-    def __init__(self, deadline: float | None, stats: dict[str, float]) -> None:
+    def __init__(self, deadline: Deadline, stats: dict[str, float]) -> None:
         self.deadline = deadline
         self.stats = stats
 
     def left(self) -> float | None:
-        return None if self.deadline is None else self.deadline - time.monotonic()
+        return self.deadline.left()
 
     def control(self, text: str, horizon: str, n: int, limit: int = 0) -> clingo.Control:
         """A grounded Control for ``text`` at horizon ``n``."""
-        messages: list[str] = []
-        ctl = clingo.Control(
-            ["-c", f"{horizon}={n}", "--project=project", f"--models={limit}"],
-            logger=lambda _c, m: messages.append(m),
-            message_limit=20,
-        )
+        messages = Messages()
+        options = ["-c", f"{horizon}={n}", "--project=project", f"--models={limit}"]
+        ctl = control(options, messages)
         try:
             ctl.add("base", [], text)
-            ctl.ground([("base", [])])
-        except RuntimeError:
-            error = next((m for m in messages if "error" in m), messages[0] if messages else "")
-            raise InputError(
-                f"clingo cannot ground a program of the check: {error.strip()}"
-            ) from None
+            ground(ctl, [("base", [])], self.deadline, messages)
+        except (RuntimeError, EncodingSyntaxError) as err:
+            why = err.message if isinstance(err, EncodingSyntaxError) else str(err)
+            raise InputError(f"clingo cannot ground a program of the check: {why}") from None
         return ctl
 
     def solve(self, ctl: clingo.Control) -> list[list[clingo.Symbol]]:
         """The shown atoms of every model, within the deadline."""
-        out: list[list[clingo.Symbol]] = []
-        with ctl.solve(yield_=True, async_=True) as handle:
-            while True:
-                handle.resume()
-                left = self.left()
-                if not (handle.wait(left) if left is not None else handle.wait()):
-                    handle.cancel()
-                    raise Timeout
-                model = handle.model()
-                if model is None:
-                    break
-                out.append(model.symbols(shown=True))
-        return out
+        return models(ctl, self.deadline)
 
     def count(self, kind: str, t0: float) -> None:
         self.stats[f"{kind}_calls"] = self.stats.get(f"{kind}_calls", 0) + 1
@@ -112,9 +96,7 @@ class Solver:
         return out
 
     def check_time(self) -> None:
-        left = self.left()
-        if left is not None and left <= 0:
-            raise Timeout
+        self.deadline.check()
 
 
 class Reusable:

@@ -14,8 +14,7 @@ import sys
 from dataclasses import dataclass
 from typing import Any
 
-import clingo
-
+from macrogen.asp.solving import Messages, control
 from macrogen.commands._limits import huge_horizon, wrapped_integers
 from macrogen.commands._options import (
     CLINGO_MAX,
@@ -160,15 +159,14 @@ def _constants(items: list[str]) -> dict[str, str]:
 def _refuse_unloadable(files: list[str]) -> None:
     """Let clingo read the files together, as the planner will, and say what it refuses
     (two instances that both define ``#const timemax``, say) at its place."""
-    messages: list[str] = []
-    ctl = clingo.Control(logger=lambda _code, text: messages.append(text), message_limit=20)
+    messages = Messages()
+    ctl = control([], messages)
     for f in files:
         try:
             ctl.load(f)
         except RuntimeError:
-            errors = [m for m in messages if ": error: " in m]
-            if errors:
-                raise clingo_error(errors[0]) from None
+            if messages.errors:
+                raise clingo_error(messages.errors[0]) from None
             raise InputError("clingo cannot read this file", SourceLocation(f)) from None
 
 

@@ -5,20 +5,18 @@ In: the text of a file. Out: its ground atoms by signature, and the statement (p
 
 from __future__ import annotations
 
-import re
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import clingo
 import clingo.ast
 
+from macrogen.asp.solving import Messages, clingo_error, control
 from macrogen.domains import Problem
 from macrogen.domains.articulated.instance import _Args
 from macrogen.errors import InputError, SourceLocation
 
 _CONSTANTS = ("granularity", "timemax")
 _CONST_ATOM = "__macrogen_const"
-_MESSAGE = re.compile(r"^(?P<file>.*?):(?P<line>\d+):(?P<col>\d+)(?:-[\d:]+)?: (?P<text>.*)$")
 
 
 @dataclass
@@ -36,9 +34,9 @@ class _Program:
         """Parse the text; a statement that an instance cannot have becomes a problem and is
         left out. A syntax error raises :class:`InputError` (clingo reads no further)."""
         statements: list[clingo.ast.AST] = []
-        messages: list[str] = []
+        messages = Messages()
         try:
-            clingo.ast.parse_string(text, statements.append, logger=_collect(messages))
+            clingo.ast.parse_string(text, statements.append, logger=messages)
         except RuntimeError:
             raise _clingo_error(messages, file, "clingo cannot parse the file") from None
         program = cls(file)
@@ -108,8 +106,8 @@ class _Program:
 
     def ground(self) -> dict[tuple[str, int], list[tuple[clingo.Symbol, bool]]]:
         """Ground the facts and rules; return the atoms by signature, each with ``is_fact``."""
-        messages: list[str] = []
-        ctl = clingo.Control(["--warn=none"], logger=_collect(messages))
+        messages = Messages()
+        ctl = control(["--warn=none"], messages)
         try:
             with clingo.ast.ProgramBuilder(ctl) as builder:
                 for stm in [*self.definitions, *self.rules]:
@@ -134,7 +132,7 @@ class _Program:
             and len(stm.head.atom.symbol.arguments) == len(symbol.arguments)
         ]
         for stm in same_name:
-            ctl = clingo.Control(["--warn=none"], logger=_collect([]))
+            ctl = control(["--warn=none"], Messages())
             try:
                 with clingo.ast.ProgramBuilder(ctl) as builder:
                     for definition in self.definitions:
@@ -156,25 +154,15 @@ class _Program:
         return SourceLocation(self.file)
 
 
-def _collect(messages: list[str]) -> Callable[[clingo.MessageCode, str], None]:
-    def logger(_code: clingo.MessageCode, message: str) -> None:
-        messages.append(message)
-
-    return logger
-
-
-def _clingo_error(messages: list[str], file: str, fallback: str) -> InputError:
-    """clingo's first error message as an :class:`InputError` at clingo's own location."""
-    for message in messages:
-        lines = message.strip().splitlines()
-        match = _MESSAGE.match(lines[0]) if lines else None
-        if match and match["text"].startswith("error: "):
-            text = match["text"].removeprefix("error: ")
-            if text.endswith(":") and len(lines) > 1:
-                text = f"{text} {lines[1].strip()}"
-            where = SourceLocation(file, int(match["line"]), int(match["col"]))
-            return InputError(text, where)
-    return InputError(fallback, SourceLocation(file))
+def _clingo_error(messages: Messages, file: str, fallback: str) -> InputError:
+    """clingo's first error, as the clingo edge reads it, at its line and column in ``file``
+    (the text was given to clingo as a string)."""
+    if not messages.errors:
+        return InputError(fallback, SourceLocation(file))
+    err = clingo_error(messages.errors[0])
+    where = err.location
+    at = SourceLocation(file, where.line, where.column) if where else SourceLocation(file)
+    return InputError(err.message, at)
 
 
 def _call(name: str, args: _Args) -> str:
