@@ -13,16 +13,19 @@ from pathlib import Path
 
 import clingo
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from macrogen.asp import parse_program
 from macrogen.check import check
 from macrogen.cli import main
 from macrogen.errors import ClassificationError, CompositionError, InputError
-from macrogen.model import Role
+from macrogen.model import Expansion, Fn, Num, Role, Step, Sym, Term, Var, term_vars
 from macrogen.parse import load_domain, read_domain_text
 from macrogen.pipeline import compile_macros
 from macrogen.plan import load_program, plan
 from macrogen.plan.program import internal_text
+from macrogen.walk import subst_term
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data" / "dialects"
@@ -507,3 +510,46 @@ def test_a_constraint_over_two_states_is_refused_for_a_macro(tmp_path: Path) -> 
     spec.write_text(TWO_MOVES)
     with pytest.raises(CompositionError, match="relates the states of two steps"):
         compile_macros(str(enc), str(spec))
+
+
+# the macro language round trip with term arguments, and the map back of an expansion
+
+_NAMES = st.sampled_from(["a", "move", "on", "f", "go_2", "t1"])
+_VARS = st.sampled_from(["X", "Y", "Z1", "A"])
+_LEAVES = st.one_of(
+    _VARS.map(Var), st.integers(-5, 50).map(Num), _NAMES.map(Sym), st.just(Var("_"))
+)
+_TERMS = st.recursive(
+    _LEAVES,
+    lambda inner: st.builds(
+        lambda n, a: Fn(n, tuple(a)), _NAMES, st.lists(inner, min_size=1, max_size=3)
+    ),
+    max_leaves=6,
+)
+
+
+@settings(deadline=None, max_examples=60)  # the first example builds the lark parser
+@given(
+    name=_NAMES,
+    steps=st.lists(st.tuples(_NAMES, st.lists(_TERMS, max_size=3)), min_size=1, max_size=3),
+)
+def test_a_spec_with_term_arguments_reads_back_what_it_prints(
+    name: str, steps: list[tuple[str, list[Term]]]
+) -> None:
+    from macrogen.spec import parse_spec
+
+    params = sorted({v for _, args in steps for a in args for v in term_vars(a)})
+    head = f"{name}({','.join(params)})" if params else name
+    body = " ; ".join(f"{a}({','.join(map(str, args))})" if args else a for a, args in steps)
+    (m,) = parse_spec(f"macro {head} = {body}.")
+    assert [(s.action, list(s.args or [])) for s in m.steps] == [
+        (a, list(args)) if args else (a, []) for a, args in steps
+    ]
+    # the map back puts each value where its parameter is, inside terms too
+    values = [Num(i) for i in range(len(params))]
+    expansion = Expansion(name, tuple(params), tuple(Step(a, tuple(args)) for a, args in steps))
+    back = expansion.map_back(values)
+    binding = dict(zip(params, values, strict=True))
+    for s, (_, args) in zip(back, steps, strict=True):
+        assert not {v for t in s.args for v in term_vars(t)} - {"_"}
+        assert list(s.args) == [subst_term(a, binding) for a in args]
