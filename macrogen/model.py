@@ -414,6 +414,8 @@ class Via(StrEnum):
     FRAME = "frame"  # a `not a(..)` exception of the fluent's frame rule
     AUX = "aux"  # an exception through an auxiliary or an aggregate over one
     STRONGNEG = "strongneg"  # a rule for `-f(..,T+1)`
+    # a macro's delete read off its own intermediate states (the composer's, never parsed)
+    SIMULATED = "simulated"
 
 
 @dataclass(frozen=True)

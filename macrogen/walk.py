@@ -143,14 +143,21 @@ def rename_rule(rule: Rule, names: Mapping[str, str]) -> Rule:
     return subst_rule(rule, {k: Var(v) for k, v in names.items()})
 
 
-def fresh_name(base: str, taken: Iterable[str], *, plain: bool = False) -> str:
+def fresh_name(
+    base: str, taken: Iterable[str], *, plain: bool = False, sep: str = "_", start: int = 1
+) -> str:
     """``base`` itself (when ``plain`` and free) or ``base_1``, ``base_2``, ...: the first
-    name not in ``taken``. Numbering per base keeps one rule's names independent of others."""
+    name not in ``taken``. Numbering per base keeps one rule's names independent of others.
+    ``sep`` and ``start`` give other spellings (the composer's ``X``, ``X2``, ``X3``, ...).
+
+    >>> fresh_name("X", {"X"}, plain=True, sep="", start=2)
+    'X2'
+    """
     used = set(taken)
     if plain and base not in used:
         return base
-    for k in itertools.count(1):
-        name = f"{base}_{k}"
+    for k in itertools.count(start):
+        name = f"{base}{sep}{k}"
         if name not in used:
             return name
     raise AssertionError("unreachable")

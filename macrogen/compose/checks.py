@@ -1,0 +1,125 @@
+"""What makes a macro wrong whatever the state: its head, its types, its conditions.
+
+In: the spec, the domain and the bound steps (then the macro's conditions). Out: the macro's
+head variables (the spec's, checked against what the steps use, or the steps' own in their
+first order), or a :class:`SpecError` / :class:`CompositionError` at the spec's place: a
+variable of two unrelated types, a disequality the bindings make false, a precondition
+needed both true and false.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from macrogen.compose.macro import Bound
+from macrogen.compose.terms import ground
+from macrogen.errors import CompositionError, SpecError
+from macrogen.model import POS, Atom, BodyLit, Cmp, Domain, Lit, Num, Str, Sym, Var, term_vars
+from macrogen.spec import MacroSpec
+from macrogen.walk import dedup
+
+
+def head(spec: MacroSpec, steps: Sequence[Bound]) -> tuple[str, ...]:
+    """The macro's parameters: the spec's when it writes them, else the steps' variables."""
+    used = dedup(v for b in steps for a in b.args for v in term_vars(a))
+    if spec.params is None:
+        return tuple(used)
+    missing = [v for v in used if v not in spec.params]
+    if missing:
+        raise SpecError(
+            f"macro '{spec.name}': {', '.join(missing)} "
+            f"{'is' if len(missing) == 1 else 'are'} used by its steps but not among its "
+            f"parameters ({','.join(spec.params)})",
+            spec.location,
+        )
+    unused = [v for v in spec.params if v not in used]
+    if unused:
+        raise SpecError(
+            f"macro '{spec.name}': the parameter {unused[0]} occurs in no step", spec.location
+        )
+    return spec.params
+
+
+def subtypes(domain: Domain) -> set[tuple[str, str]]:
+    """(sub, super) pairs of unary static predicates, from rules such as
+    ``location(B) :- block(B).`` (closed transitively)."""
+    pairs: set[tuple[str, str]] = set()
+    for st in domain.statements:
+        r = st.rule
+        if r is None or not isinstance(r.head, Atom) or len(r.head.args) != 1:
+            continue
+        lits = [b for b in r.body if isinstance(b, Lit) and b.sign == POS]
+        if len(lits) == 1 and len(lits[0].atom.args) == 1 and lits[0].atom.args == r.head.args:
+            pairs.add((lits[0].atom.pred, r.head.pred))
+    changed = True
+    while changed:
+        changed = False
+        for a, b in list(pairs):
+            for c, d in list(pairs):
+                if b == c and (a, d) not in pairs:
+                    pairs.add((a, d))
+                    changed = True
+    return pairs
+
+
+def check_types(name: str, domain: Domain, steps: Sequence[Bound]) -> None:
+    """A macro variable bound to parameters of two unrelated unary static types (a gripper
+    in one step, a ball in another) is a binding mistake; a block that is also a location
+    (``location(B) :- block(B).``) is not."""
+    related = subtypes(domain)
+    types: dict[str, tuple[str, str]] = {}  # variable -> (its first type, the action saying so)
+    for b in steps:
+        for p, a in zip(b.action.params, b.args, strict=True):
+            if not isinstance(a, Var):
+                continue
+            for kind in _unary_types(b.action.static, p):
+                seen = types.setdefault(a.name, (kind, b.action.name))
+                pair = (seen[0], kind)
+                if pair[0] != pair[1] and pair not in related and pair[::-1] not in related:
+                    raise SpecError(
+                        f"macro '{name}': {a.name} is a {seen[0]} in {seen[1]} "
+                        f"and a {kind} in {b.action.name}",
+                        b.location,
+                    )
+
+
+def _unary_types(static: Sequence[BodyLit], param: str) -> list[str]:
+    """The unary static predicates that an action's condition puts on ``param``."""
+    return [
+        s.atom.pred
+        for s in static
+        if isinstance(s, Lit)
+        and s.sign == POS
+        and len(s.atom.args) == 1
+        and s.atom.args[0] == Var(param)
+    ]
+
+
+def check_static(spec: MacroSpec, statics: Sequence[BodyLit]) -> None:
+    """Disequalities that the bindings make false."""
+    for s in statics:
+        if not isinstance(s, Cmp):
+            continue
+        if s.op == "!=" and s.left == s.right:
+            raise CompositionError(
+                f"macro '{spec.name}' can never apply: its bindings make {s.left} != "
+                f"{s.right} (two arguments that must differ are one variable)",
+                spec.location,
+            )
+        if s.op in ("=", "!=") and ground(s.left) and ground(s.right):
+            holds = (s.left == s.right) == (s.op == "=")
+            if not holds and isinstance(s.left, Num | Sym | Str):
+                raise CompositionError(
+                    f"macro '{spec.name}' can never apply: {s} is false", spec.location
+                )
+
+
+def check_consistent(spec: MacroSpec, pre: Sequence[Atom], pre_neg: Sequence[Atom]) -> None:
+    """No precondition needed both true and false at the start."""
+    for p in pre:
+        if p in pre_neg:
+            raise CompositionError(
+                f"macro '{spec.name}' can never apply: it needs {p} both true and false at "
+                "its start",
+                spec.location,
+            )

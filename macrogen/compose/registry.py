@@ -1,0 +1,39 @@
+"""The macro's registry rules: the steps' registries with the macro in the action's place.
+
+In: the bound steps (each with the registry rules the parser attached to its action, such as
+``action(T,a(X))`` or delete auxiliaries) and the intermediate states. Out: one rule per
+distinct counterpart: the step's action term becomes the macro's, reads go to the state at
+the step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from macrogen.compose.macro import Bound, Frame
+from macrogen.compose.stages import Stages
+from macrogen.compose.terms import TIME, add_new
+from macrogen.model import Atom, Fn, Rule, Term, map_terms
+
+
+def registry(steps: Sequence[Bound], frame: Frame, stages: Stages) -> list[Rule]:
+    mterm = Fn(frame.name, frame.param_vars())
+    # the study registers `action(T, a(X,T))`: the step inside the term too
+    mterm_t = Fn(frame.name, (*mterm.args, TIME))
+    out: list[Rule] = []
+    for b in steps:
+        aterm = Fn(b.action.name, b.args)
+        aterm_t = Fn(b.action.name, (*b.args, TIME))
+
+        def to_macro(x: Term, aterm: Term = aterm, aterm_t: Term = aterm_t) -> Term | None:
+            if x == aterm:
+                return mterm
+            return mterm_t if x == aterm_t else None
+
+        for r in b.schema.registry:
+            # the parser registers only rules that derive an atom
+            assert isinstance(r.head, Atom)
+            head = r.head.with_args(map_terms(t, to_macro) for t in r.head.args)
+            body = tuple(stages.rule_lit_at(lit, b.index) for lit in r.body)
+            add_new(out, [Rule(head, body, r.location)])
+    return out
