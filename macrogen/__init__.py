@@ -12,9 +12,11 @@ published formulas, emit the macro encoding, check it against its base, plan and
 
 The names of this page are imported on first use (PEP 562), so that ``import macrogen`` and
 ``macrogen plan`` load only what they use: planning does not load the checker, the composer
-or the macro language's grammar. The functions ``check``, ``compose``, ``emit`` and ``plan``
-shadow the modules of the same names (``macrogen.plan`` is the function, whatever was imported
-before); the modules stay importable as ``from macrogen.plan import ...``.
+or the macro language's grammar. The functions ``check``, ``emit`` and ``plan`` shadow the
+modules of the same names (``macrogen.plan`` is the function, whatever was imported before);
+the modules stay importable as ``from macrogen.plan import ...``. ``macrogen.compose`` is the
+package itself, callable as the function (``import macrogen.compose`` then
+``macrogen.compose.compose_all`` works too).
 """
 
 from __future__ import annotations
@@ -22,14 +24,13 @@ from __future__ import annotations
 import importlib
 import sys
 import types
-from collections.abc import Sequence
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from macrogen._version import __version__
 from macrogen.errors import MacrogenError
 
 if TYPE_CHECKING:  # what the names are, for type checkers; imported on first use otherwise
+    from macrogen import compose as compose
     from macrogen.check import check as check
     from macrogen.compose import Composition as Composition
     from macrogen.emit import emit as emit
@@ -80,10 +81,16 @@ _LAZY = {
     "read_spec": "macrogen.spec",
 }
 # the functions named like a module of the package: importing the module must not rebind them
-_SHADOWING = frozenset({"check", "compose", "emit", "plan"})
+_SHADOWING = frozenset({"check", "emit", "plan"})
+# the modules that are also the facade's functions (callable packages), imported on first use
+_PACKAGES = frozenset({"compose"})
 
 
 def __getattr__(name: str) -> Any:
+    if name in _PACKAGES:
+        value: Any = importlib.import_module(f"{__name__}.{name}")
+        globals()[name] = value
+        return value
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'macrogen' has no attribute '{name}'")
@@ -104,27 +111,6 @@ class _Facade(types.ModuleType):
         if name in _SHADOWING and isinstance(value, types.ModuleType):
             return  # the function stays (resolved by __getattr__ when first asked for)
         super().__setattr__(name, value)
-
-
-def compose(
-    domain: Domain, spec: str | Path | MacroSpec | Sequence[MacroSpec]
-) -> list[Composition]:
-    """Compose macros over ``domain``: ``spec`` is a spec file's path, spec text (anything
-    with a ``macro`` keyword and a newline or a full stop at its end), one parsed
-    :class:`MacroSpec` or several. Returns one :class:`Composition` per macro, in order."""
-    from macrogen.compose import compose_all
-    from macrogen.spec import MacroSpec, parse_spec, read_spec
-
-    if isinstance(spec, MacroSpec):
-        specs: Sequence[MacroSpec] = [spec]
-    elif isinstance(spec, Path):
-        specs = read_spec(str(spec))
-    elif isinstance(spec, str):
-        looks_like_text = "macro " in spec and ("\n" in spec or spec.rstrip().endswith("."))
-        specs = parse_spec(spec, "<spec>") if looks_like_text else read_spec(spec)
-    else:
-        specs = list(spec)
-    return compose_all(domain, specs)
 
 
 sys.modules[__name__].__class__ = _Facade

@@ -99,7 +99,45 @@ def test_the_facade_names_resolve_and_the_functions_stay() -> None:
         assert getattr(macrogen, name) is not None
     assert macrogen.plan.__module__ == "macrogen.plan" and callable(macrogen.plan)
     assert macrogen.check.__name__ == "check" and callable(macrogen.check)
-    assert macrogen.emit.__name__ == "emit" and macrogen.compose.__module__ == "macrogen"
+    assert macrogen.emit.__name__ == "emit"
+    # compose is the package itself, callable as the facade's function
+    assert macrogen.compose is sys.modules["macrogen.compose"] and callable(macrogen.compose)
     assert set(macrogen.__all__) <= set(dir(macrogen))
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         macrogen.nope  # noqa: B018
+
+
+def test_import_macrogen_compose_then_its_names_resolve() -> None:
+    # a fresh interpreter: the facade must not shadow the package, whatever is asked first
+    for first in ("import macrogen.compose", "import macrogen; macrogen.compose", ""):
+        probe = (
+            f"{first}\nimport macrogen.compose\nimport macrogen.compose.bindings\n"
+            "from macrogen.compose import compose_all\n"
+            "print(macrogen.compose.compose_all is compose_all,"
+            " macrogen.compose.Composition.__module__, macrogen.compose.bindings.__name__)"
+        )
+        out = subprocess.run(
+            [sys.executable, "-c", probe], capture_output=True, text=True, check=True, cwd=ROOT
+        ).stdout.split()
+        assert out == ["True", "macrogen.compose.macro", "macrogen.compose.bindings"], first
+
+
+def test_calling_the_compose_package_is_compose_all_over_the_spec(tmp_path: Path) -> None:
+    import macrogen
+    import macrogen.compose
+    from macrogen.compose import compose_all
+    from macrogen.parse import load_domain
+    from macrogen.spec import read_spec
+
+    domain = load_domain(SAES)
+    spec = ROOT / "encodings/macros/paper.macros"
+    expected = compose_all(domain, read_spec(str(spec)))
+    assert len(expected) > 1
+    assert macrogen.compose(domain, spec) == expected
+    assert macrogen.compose(domain, str(spec)) == expected
+    assert macrogen.compose(domain, read_spec(str(spec))[:1]) == expected[:1]
+    assert macrogen.compose(domain, read_spec(str(spec))[0]) == expected[:1]
+    # spec text: the same macros, placed in '<spec>'
+    from_text = macrogen.compose(domain, spec.read_text())
+    assert [c.location.file for c in from_text if c.location] == ["<spec>"] * len(expected)
+    assert [(c.macro, c.rules) for c in from_text] == [(c.macro, c.rules) for c in expected]
