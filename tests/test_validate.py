@@ -360,8 +360,8 @@ def test_plugins_are_found_by_the_instance_and_generic_layers_import_no_domain(
     assert find_plugin(other) is None and generic_lower_bound(other) is None
     with pytest.raises(InputError, match="not an instance of a domain macrogen knows"):
         plugin_for(other)
-    generic = [ROOT / "macrogen" / f for f in ("report.py", "suggest.py")]
-    for package in ("plan", "check", "bench", "parse", "asp"):
+    generic = [ROOT / "macrogen" / "report.py"]
+    for package in ("plan", "check", "bench", "parse", "asp", "suggest"):
         generic += sorted((ROOT / "macrogen" / package).rglob("*.py"))
     for module in generic:
         tree = ast.parse(module.read_text())
