@@ -217,8 +217,8 @@ def run(args: argparse.Namespace) -> int:
     _refuse_aliases(args)
     refuse_wrapped_integers([args.encoding, *args.add])
     if args.instances:
-        files = [str(f) for f in instance_files(args.instances)]
-        _refuse_misread_instances([args.encoding, *args.add], files)
+        paths = [str(f) for f in instance_files(args.instances)]
+        _refuse_misread_instances([args.encoding, *args.add], paths)
     domain = load_domain([args.encoding])
     ground_on: str | None = args.ground_on
     if ground_on is not None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
@@ -65,7 +65,7 @@ _WORDS = {
 }
 
 
-def _expected(names: Sequence[str]) -> str:
+def _expected(names: Iterable[str]) -> str:
     words = sorted({_WORDS.get(n, n) for n in names})
     return " or ".join(words) if words else "something else"
 
@@ -123,7 +123,7 @@ def parse_spec(text: str, filename: str = "<spec>") -> list[MacroSpec]:
     try:
         tree = _parser().parse(text)
     except UnexpectedInput as err:
-        raise _syntax_error(err, text, filename) from None
+        raise _syntax_error(err, filename) from None
     try:
         specs: list[MacroSpec] = _ToSpec(filename).transform(tree)
     except VisitError as err:  # an exception inside a callback arrives wrapped
@@ -145,7 +145,7 @@ def parse_spec(text: str, filename: str = "<spec>") -> list[MacroSpec]:
     return specs
 
 
-def _syntax_error(err: UnexpectedInput, text: str, filename: str) -> SpecError:
+def _syntax_error(err: UnexpectedInput, filename: str) -> SpecError:
     loc = SourceLocation(
         filename, err.line if err.line > 0 else 1, err.column if err.column > 0 else 1
     )
@@ -153,7 +153,7 @@ def _syntax_error(err: UnexpectedInput, text: str, filename: str) -> SpecError:
         got = "end of file" if err.token.type == "$END" else f"'{err.token}'"
         return SpecError(f"syntax error: unexpected {got}, expected {_expected(err.expected)}", loc)
     if isinstance(err, UnexpectedCharacters):
-        return SpecError(f"syntax error: unexpected character '{text[err.pos_in_stream]}'", loc)
+        return SpecError(f"syntax error: unexpected character '{err.char}'", loc)
     if isinstance(err, UnexpectedEOF):
         return SpecError(
             f"syntax error: unexpected end of file, expected {_expected(err.expected)}", loc
