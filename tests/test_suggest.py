@@ -310,6 +310,43 @@ def test_argument_types_and_symmetries(saes) -> None:
     assert action_symmetries(change, types) == (tuple(range(7)),)
 
 
+POOLED = """#const timemax=3.
+time(0..timemax).
+obj(a;b). place(p;q). pair(a). pair(p).
+{ put(O,P,T) } :- obj(O), place(P), time(T), T < timemax.
+{ go(P,T) } :- place(P), time(T), T < timemax.
+at(O,P,T+1) :- put(O,P,T).
+at(O,P,T+1) :- at(O,P,T), not moved(O,T), time(T), T < timemax.
+moved(O,T) :- put(O,_,T).
+here(P,T+1) :- go(P,T).
+here(P,T+1) :- here(P,T), not left(T), time(T), T < timemax.
+left(T) :- go(_,T).
+:- put(O,P,T), not here(P,T).
+"""
+
+
+@pytest.mark.parametrize(
+    ("extra", "joined"),
+    [
+        ("", False),
+        # a pooled rule, which the Domain keeps as text: one variable at obj/1 and place/1
+        ("near(X,Y) :- obj(X), place(Y), pair((X;Y)).\n", True),
+        # a constraint across two steps, also kept as text: O at obj/1 and at at/3
+        (":- at(O,P,T1), at(O,Q,T2), T1 < T2, P != Q, obj(O), place(O).\n", True),
+    ],
+)
+def test_argument_types_come_from_the_parsed_domain(
+    tmp_path: Path, extra: str, joined: bool
+) -> None:
+    path = tmp_path / "pool.lp"
+    path.write_text(POOLED + extra)
+    domain = load_domain([str(path)])
+    path.unlink()  # the types are the Domain's: the file is not read again
+    types = argument_types(domain)
+    assert types[("put", 1)] == types[("go", 0)]  # P at place/1 in both choice rules
+    assert (types[("put", 0)] == types[("put", 1)]) is joined
+
+
 def test_orientation_and_types_in_patterns(saes) -> None:
     # the rotation of the upper link, then the release naming the lower link first, is the
     # same pattern as changeAngle ; release_links of one order; link 1 is not joint 1
