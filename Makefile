@@ -19,6 +19,7 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m ruff check macrogen tests
 	$(PY) -m ruff format --check macrogen tests
+	$(PY) -m mypy macrogen
 	$(PY) -m pytest -q
 
 lint: $(STAMP)
