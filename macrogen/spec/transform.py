@@ -1,8 +1,14 @@
-"""Parse the macro language (``macro.lark``) into :class:`MacroSpec` values."""
+"""Parse the macro language (``macro.lark``) into :class:`MacroSpec` values.
+
+Iteration (``step^K``, ``(step ; step)^K``) and groups are expanded here, as the file is
+read: a :class:`MacroSpec` holds the plain sequence, so the composer composes an iterated
+macro by the same formulas as the sequence written out (each copy of a step written without
+arguments has its bindings inferred anew, from the copies before it).
+"""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
@@ -61,11 +67,12 @@ _WORDS = {
     "LPAR": "'('",
     "RPAR": "')'",
     "MACRO": "'macro'",
+    "CIRCUMFLEX": "'^'",
     "$END": "end of file",
 }
 
 
-def _expected(names: Sequence[str]) -> str:
+def _expected(names: Collection[str]) -> str:
     words = sorted({_WORDS.get(n, n) for n in names})
     return " or ".join(words) if words else "something else"
 
@@ -84,12 +91,40 @@ class _ToSpec(Transformer[Token, Any]):
     @v_args(meta=True)
     def macro(self, meta: Any, items: list[Any]) -> MacroSpec:
         name = str(items[0])
-        rest = items[1:]
-        params = None
-        if rest and isinstance(rest[0], tuple):
-            params = rest[0]
-            rest = rest[1:]
-        return MacroSpec(name, params, tuple(rest), self._loc(meta))
+        params = items[1] if len(items) == 3 else None
+        steps: list[SpecStep] = items[-1]
+        if len(steps) > MAX_STEPS:
+            raise SpecError(
+                f"macro '{name}' has {len(steps)} steps once its iterations are expanded; "
+                f"at most {MAX_STEPS} are composed",
+                self._loc(meta),
+            )
+        return MacroSpec(name, params, tuple(steps), self._loc(meta))
+
+    def sequence(self, items: list[list[SpecStep]]) -> list[SpecStep]:
+        return [step for item in items for step in item]
+
+    @v_args(meta=True)
+    def item(self, meta: Any, items: list[Any]) -> list[SpecStep]:
+        unit = items[0]
+        steps = [unit] if isinstance(unit, SpecStep) else list(unit)
+        times = items[1] if len(items) > 1 else 1
+        # bound the copies before making them: `a^100000000` is refused, not built
+        if len(steps) * times > MAX_STEPS:
+            raise SpecError(
+                f"this iteration makes {len(steps) * times} steps; a macro has at most {MAX_STEPS}",
+                self._loc(meta),
+            )
+        return steps * times
+
+    @v_args(meta=True)
+    def power(self, meta: Any, items: list[Token]) -> int:
+        times = int(items[0])
+        if times < 1:
+            raise SpecError(
+                f"an iteration repeats at least once, not {times} times", self._loc(meta)
+            )
+        return times
 
     def params(self, items: list[Token | None]) -> tuple[str, ...]:
         return tuple(str(t) for t in items if t is not None)
@@ -116,6 +151,11 @@ class _ToSpec(Transformer[Token, Any]):
 
     def string(self, items: list[Token]) -> Term:
         return Str(str(items[0])[1:-1].encode().decode("unicode_escape"))
+
+
+MAX_STEPS = 100
+"""The most simple steps a macro may have once iterations are expanded (composing is
+quadratic in them, and a longer macro would not fit one step of a plan anyway)."""
 
 
 def parse_spec(text: str, filename: str = "<spec>") -> list[MacroSpec]:
@@ -153,7 +193,8 @@ def _syntax_error(err: UnexpectedInput, text: str, filename: str) -> SpecError:
         got = "end of file" if err.token.type == "$END" else f"'{err.token}'"
         return SpecError(f"syntax error: unexpected {got}, expected {_expected(err.expected)}", loc)
     if isinstance(err, UnexpectedCharacters):
-        return SpecError(f"syntax error: unexpected character '{text[err.pos_in_stream]}'", loc)
+        pos = err.pos_in_stream or 0
+        return SpecError(f"syntax error: unexpected character '{text[pos : pos + 1]}'", loc)
     if isinstance(err, UnexpectedEOF):
         return SpecError(
             f"syntax error: unexpected end of file, expected {_expected(err.expected)}", loc
