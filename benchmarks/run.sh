@@ -5,6 +5,10 @@
 # subset, about 15 minutes (SCALE=full: the default one on the whole layout, hours). Results go to
 # benchmarks/results/SECTION.sqlite (an interrupted run resumes); reports to
 # benchmarks/results/SECTION-*.md and cactus plots next to them.
+# satisficing (issue 16, not in all): `macrogen plan --satisficing` at 10 s on one object per class
+# of 6, 8, 10, 12 links at 4, 6, 8, 12 angles, each plan against the domain's exact optimum and
+# lower bound (benchmarks/results/satisficing-10s-lengths.md), with and without the search
+# guidance; a few minutes (TIMEOUT_SAT=30: the same at 30 s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 M=${MACROGEN:-.venv/bin/macrogen}
@@ -101,13 +105,48 @@ scale() {
   "$M" report --db $db --format markdown --output $OUT/scale-report.md --plot $OUT/scale-cactus.png --log-y
 }
 
+satisficing() {
+  # TIMEOUT_SAT=30 benchmarks/run.sh satisficing: the same at 30 s, in a store of its own
+  local t=${TIMEOUT_SAT:-10}
+  local db=$OUT/satisficing-${t}s.sqlite
+  "$M" generate --model extended --links 6,8,10,12 --angles 4,6,8,12 --per-class 1 --seed 2030 --out $INST/satisficing-ext
+  # the default satisficing mode (saes.lp recognised: knowledge files and search guidance),
+  # and the same without the guidance (a --config of one's own leaves it out; auto is clingo's
+  # default), side by side in one run
+  TIMEOUT=$t bench $db incremental "--satisficing" "SAES-satisficing=$B/saes.lp" $INST/satisficing-ext
+  TIMEOUT=$t bench $db incremental "--satisficing --config auto" "SAES-satisficing-unguided=$B/saes.lp" $INST/satisficing-ext
+  "$M" report --db $db --format markdown --output $OUT/satisficing-${t}s-report.md
+  # every stored plan against the domain's exact optimum and its lower bound
+  .venv/bin/python - "$db" > $OUT/satisficing-${t}s-lengths.md <<'PY'
+import sys
+from macrogen.bench.store import Store
+from macrogen.domains import find_plugin
+print("| configuration | class | status | time (s) | length | lower bound | optimum | gap to bound | over optimum | called optimal |")
+print("|---|---|---|---:|---:|---:|---:|---:|---:|---|")
+with Store.create_or_open(sys.argv[1]) as store:
+    rows = sorted(store.records(), key=lambda r: (r.encoding, r.links or 0, r.angles or 0))
+    for r in rows:
+        plugin = find_plugin(r.instance_path)
+        opt, lb = plugin.optimum(r.instance_path), plugin.lower_bound(r.instance_path, 1, None)
+        if r.length is not None:  # a plan, even one that came past the time limit
+            gap, over = f"{100 * (r.length - lb) / lb:.1f}%", f"{100 * (r.length - opt) / opt:.1f}%"
+            assert r.length >= opt, "a plan shorter than the exact optimum"
+            length = r.length
+        else:
+            gap = over = length = "-"
+        print(f"| {r.encoding} | {r.family} | {r.status} | {r.wall_s:.1f} | {length} | {lb} | {opt} | {gap} | {over} | {r.optimal} |")
+PY
+  cat $OUT/satisficing-${t}s-lengths.md
+}
+
 for section in "${@:-all}"; do
   case "$section" in
     planner) planner ;;
     macros) macros ;;
     study) study ;;
     scale) scale ;;
+    satisficing) satisficing ;;
     all) planner; macros; study ;;
-    *) echo "unknown section: $section (planner, macros, study, scale, all)" >&2; exit 2 ;;
+    *) echo "unknown section: $section (planner, macros, study, scale, satisficing, all)" >&2; exit 2 ;;
   esac
 done

@@ -43,6 +43,7 @@ KNOWLEDGE = (
     "saes.lp",
     "saes_symmetry.lp",
     "saes_bound.lp",
+    "saes_heuristic.lp",
     "standard.lp",
     "standard_bound.lp",
 )

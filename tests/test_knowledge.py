@@ -11,7 +11,7 @@ import pytest
 
 from macrogen.cli import main
 from macrogen.domains import articulated as A
-from macrogen.plan.knowledge import DATA, MODELS, select
+from macrogen.plan.knowledge import DATA, GUIDANCE, MODELS, select
 
 ROOT = Path(__file__).resolve().parent.parent
 BASE = ROOT / "encodings/base"
@@ -32,9 +32,18 @@ def plan_json(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int,
 
 def test_the_shipped_copies_are_the_checkout_s() -> None:
     shipped = {p.name for p in DATA.iterdir()}
-    assert shipped == set(MODELS) | {n for names in MODELS.values() for n in names}
+    knowledge = {n for names in MODELS.values() for n in names}
+    assert shipped == set(MODELS) | knowledge | set(GUIDANCE.values())
     for name in shipped:
         assert (DATA / name).read_bytes() == (BASE / name).read_bytes(), name
+
+
+def test_only_the_shipped_saes_model_gets_the_satisficing_guidance(tmp_path: Path) -> None:
+    assert select([SAES]).guidance == str(DATA / "saes_heuristic.lp")
+    assert select([STANDARD]).guidance is None
+    copy = tmp_path / "renamed.lp"
+    copy.write_text((BASE / "saes.lp").read_text() + "\n:- move_link_to_central(_,_,_,0).\n")
+    assert select([str(copy)]).guidance is None
 
 
 @pytest.mark.parametrize(("links", "angles", "seed"), [(4, 4, 1), (5, 4, 2), (4, 6, 3), (6, 6, 4)])

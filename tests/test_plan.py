@@ -221,6 +221,69 @@ def test_satisficing_schedule_is_geometric_and_ends_at_the_bound() -> None:
     assert list(_geometric(8, 20)) == [8, 10, 13, 17, 20]
     assert list(_geometric(0, 3)) == [0, 1, 2, 3]
     assert list(_geometric(5, 5)) == [5]
+    # the guided mode's: every horizon up to a tenth above the start (at least two more) first
+    assert list(_geometric(8, 20, 0.1)) == [8, 9, 10, 13, 17, 20]
+    assert list(_geometric(20, 40, 0.1)) == [20, 21, 22, 28, 35, 40]
+    assert list(_geometric(0, 3, 0.1)) == [0, 1, 2, 3]
+
+
+def test_satisficing_with_the_shipped_guidance_reports_its_gap_against_the_optimum(
+    tmp_path: Path,
+) -> None:
+    # the shipped saes.lp alone: its knowledge files and the satisficing guidance are loaded
+    for k, inst in enumerate(extended_instances(5, 4, 2, 31) + extended_instances(4, 6, 2, 31)):
+        result = plan(
+            SAES,
+            write(tmp_path, inst, f"i{k}.lp"),
+            satisficing=True,
+            start_horizon="auto",
+            lower_bound=lower_bound,
+            knowledge=True,
+            timeout=120,
+        )
+        assert result.solved and replay(inst, result).ok
+        assert result.stats["knowledge"]["guidance"] == "saes_heuristic.lp"
+        assert result.stats["mode"] == "restart" and result.stats["satisficing"] is True
+        best, lower = A.extended_optimum(inst), A.extended_lower_bound(inst)
+        assert result.lower_bound == lower and result.length is not None
+        assert result.length >= best
+        assert result.gap == pytest.approx((result.length - lower) / lower)
+        # optimal is claimed only when proven: the plan's length is the lower bound
+        assert result.optimal == (result.length == lower)
+        if result.optimal:
+            assert result.length == best
+        assert result.to_json()["gap"] == round(result.gap, 4)
+
+
+def test_the_satisficing_guidance_keeps_every_plan_length(tmp_path: Path) -> None:
+    # a #heuristic orders clingo's decisions only: with the guidance, there is a plan at the
+    # exact optimum and none below it (the domain's dynamic programme as the oracle)
+    for k, inst in enumerate(extended_instances(5, 6, 2, 32)):
+        path = write(tmp_path, inst, f"i{k}.lp")
+        best = A.extended_optimum(inst)
+        common = {"satisficing": True, "knowledge": True, "timeout": 120}
+        at = plan(SAES, path, start_horizon=best, max_horizon=best, **common)  # type: ignore[arg-type]
+        assert at.solved and at.length == best and replay(inst, at).ok
+        assert at.stats["knowledge"]["guidance"] == "saes_heuristic.lp"
+        below = plan(SAES, path, start_horizon=0, max_horizon=best - 1, **common)  # type: ignore[arg-type]
+        assert below.status == "no_plan"
+
+
+def test_cli_satisficing_prints_the_gap(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (inst,) = extended_instances(4, 4, 1, 33)
+    path = write(tmp_path, inst)
+    assert main(["plan", SAES, path, "--satisficing", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    lower = A.extended_lower_bound(inst)
+    assert out["lower_bound"] == lower
+    assert out["gap"] == round((out["length"] - lower) / lower, 4)
+    assert main(["plan", SAES, path, "--satisficing"]) == 0
+    text = capsys.readouterr().out
+    assert f"lower bound {lower}, gap {100 * out['gap']:.1f}%" in text
+    if out["length"] == lower:
+        assert "optimal plan (proven: its length is the lower bound)" in text
+    else:
+        assert not text.lstrip().startswith("optimal")
 
 
 def test_no_plan_up_to_the_bound(tmp_path: Path) -> None:

@@ -347,9 +347,13 @@ def render(result: Plan) -> str:
     if result.status == "timeout":
         return f"{head}time out before a plan was found: {timing}\n"
     kind = "optimal plan" if result.optimal else "plan"
+    if result.optimal and s.get("satisficing"):
+        kind = "optimal plan (proven: its length is the lower bound)"
     lines = [f"{kind} of {result.length} steps: {timing}"]
     if result.lower_bound is not None:
         lines[0] += f", lower bound {result.lower_bound}"
+    if result.gap is not None:
+        lines[0] += f", gap {100 * result.gap:.1f}%"
     lines[0] += f", start {s['start_horizon']}"
     width = len(str(max((st.step for st in result.steps), default=0)))
     for st in result.steps:

@@ -34,7 +34,8 @@ from macrogen.plan.program import Program, load_program
 from macrogen.plan.reading import compress, read_plan
 from macrogen.plan.replay import replay, replay_expansion
 from macrogen.plan.result import EXIT_STATUS, Plan, PlanStatus, PlanStep, Value
-from macrogen.plan.search import Found, optimal, satisficing
+from macrogen.plan.search import Found, optimal
+from macrogen.plan.search import satisficing as satisficing_search
 
 __all__ = [
     "EXIT_STATUS",
@@ -98,13 +99,30 @@ def plan(
     lower = _lower_bound(prog, lower_bound)  # reported whatever the start: how far off
     start, bound = _horizons(prog, start_horizon, max_horizon, lower)
     options = _options(prog, threads, configuration, constants)
+    guidance = _guidance(known, satisficing, mode, configuration)
+    if guidance:
+        options.append("--heuristic=Domain")
     try:
         if bound < start:  # an admissible lower bound above the maximum: no plan up to it
             found = Found("unsat")
         else:
-            engine = (Incremental if mode == "incremental" else Restart)(prog, options, deadline)
-            search = _satisficing if satisficing else optimal
-            found = search(engine, start, bound, deadline)
+            engine: Incremental | Restart
+            if guidance:  # one-shot guidance: one fresh program per horizon
+                mode = "restart"
+                engine = Restart(prog, options, deadline, guidance)
+            elif mode == "incremental":
+                engine = Incremental(prog, options, deadline)
+            else:
+                engine = Restart(prog, options, deadline)
+            if satisficing and guidance:
+                # a guided one-shot solve finds its plan in seconds when it does, and each
+                # horizon is grounded afresh: two horizons open, the first with 4 s, every
+                # horizon up to a tenth above the start tried in turn
+                found = satisficing_search(engine, start, bound, deadline, 4.0, 2, 0.1)
+            elif satisficing:
+                found = satisficing_search(engine, start, bound, deadline)
+            else:
+                found = optimal(engine, start, bound, deadline)
     except Expired:
         found = Found("timeout")
     stats: dict[str, Any] = {
@@ -113,6 +131,7 @@ def plan(
         "horizons": len(found.trace),
         "trace": found.trace,
         "mode": mode,
+        "satisficing": satisficing,
         "start_horizon": start,
         "dialects": list(prog.convention.names),
         "knowledge": (
@@ -121,6 +140,9 @@ def plan(
             else {"model": None, "added": [], "reason": "none added: not asked for"}
         ),
     }
+    if guidance:
+        assert known is not None and known.guidance is not None
+        stats["knowledge"]["guidance"] = Path(known.guidance).name
     if found.status != "sat":
         status = PlanStatus.TIMEOUT if found.status == "timeout" else PlanStatus.NO_PLAN
         return Plan(status, False, None, (), _finish(stats, deadline), lower, None)
@@ -155,8 +177,20 @@ def _knowledge(
     return select(_files(encoding), list(constants or {}))
 
 
-def _satisficing(engine: Any, start: int, bound: int, deadline: Deadline) -> Found:
-    return satisficing(engine, start, bound, deadline)
+def _guidance(
+    known: Knowledge | None, satisficing: bool, mode: str, configuration: str | None
+) -> str:
+    """The shipped model's search guidance (one-shot #heuristic directives) for the
+    satisficing mode, or ''. With it the planner solves each horizon afresh (``restart``):
+    measured on generated objects, the same directives in multi-shot form did not guide the
+    incremental engine to the plans that the one-shot program finds in seconds. Not with a
+    --config of the caller's own choosing: the guidance asks for clingo's domain heuristic."""
+    del mode  # either mode: the guidance is one-shot
+    if known is None or known.guidance is None or not satisficing:
+        return ""
+    if configuration is not None:
+        return ""
+    return Path(known.guidance).read_text(encoding="utf-8")
 
 
 def _finish(stats: dict[str, Any], deadline: Deadline) -> dict[str, Any]:

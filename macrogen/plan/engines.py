@@ -61,18 +61,27 @@ class Incremental:
 
 
 class Restart:
-    """A fresh Control per horizon: the study's procedure."""
+    """A fresh Control per horizon: the study's procedure.
 
-    def __init__(self, program: Program, options: list[str], deadline: Deadline) -> None:
+    ``guidance``: more one-shot clingo text added as written, the satisficing mode's
+    ``#heuristic`` directives, which the internal program leaves out (see :mod:`.knowledge`).
+    """
+
+    def __init__(
+        self, program: Program, options: list[str], deadline: Deadline, guidance: str = ""
+    ) -> None:
         self.program = program
         self.options = options
         self.deadline = deadline
         self.text, self.origins = internal_text(program.parsed)
+        self.guidance = guidance
 
     def solve(self, h: int, budget: float | None) -> Outcome:
         messages = Messages(self.origins)
         ctl = control([*self.options, "-c", f"{self.program.horizon}={h}"], messages)
         ctl.add("base", [], self.text)
+        if self.guidance:
+            ctl.add("base", [], self.guidance)
         ground(ctl, [("base", [])], self.deadline, messages)
         check_defined(messages, self.program)
         self.deadline.check()

@@ -26,7 +26,7 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-__all__ = ["DATA", "MODELS", "Knowledge", "normal_form", "select"]
+__all__ = ["DATA", "GUIDANCE", "MODELS", "Knowledge", "normal_form", "select"]
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "knowledge"
 """Where the shipped models and their knowledge files are, as package data."""
@@ -36,6 +36,11 @@ MODELS: dict[str, tuple[str, ...]] = {
     "standard.lp": ("standard_bound.lp",),
 }
 """Each shipped model (a file of :data:`DATA`) and its knowledge files, in loading order."""
+
+GUIDANCE: dict[str, str] = {"saes.lp": "saes_heuristic.lp"}
+"""Each shipped model's search guidance for the satisficing mode: one-shot ``#heuristic``
+directives, loaded with ``--heuristic=Domain``. They order clingo's decisions and keep every
+answer set."""
 
 
 @dataclass(frozen=True)
@@ -47,6 +52,7 @@ class Knowledge:
     model: str | None
     reason: str
     names: tuple[str, ...] = field(default=())
+    guidance: str | None = None  # the model's satisficing guidance file (absolute), if any
 
     def to_json(self) -> dict[str, Any]:
         return {"model": self.model, "added": list(self.names), "reason": self.reason}
@@ -93,10 +99,12 @@ def select(encoding: Sequence[str | Path], constants: Collection[str] = ()) -> K
             f"none added: the encoding is the shipped {model}, but --const sets "
             f"{', '.join(clash)}, a constant of its knowledge files",
         )
+    guidance = GUIDANCE.get(model)
     return Knowledge(
         tuple(str(p) for p in paths),
         model,
         f"the encoding is the shipped model {model}, recognised by its content; its knowledge "
         "files keep every optimal plan length",
         names,
+        str(DATA / guidance) if guidance else None,
     )

@@ -57,6 +57,16 @@ class Plan:
         return self.status == PlanStatus.SOLVED
 
     @property
+    def gap(self) -> float | None:
+        """How far the plan's length is above the lower bound, as a fraction of the bound
+        (0.0 at the bound, where the plan is proven optimal), or None without either."""
+        if self.length is None or self.lower_bound is None:
+            return None
+        if self.lower_bound == 0:
+            return 0.0 if self.length == 0 else None
+        return (self.length - self.lower_bound) / self.lower_bound
+
+    @property
     def expanded(self) -> list[tuple[str, tuple[Value, ...]]]:
         """The plan in simple actions: macro steps replaced by their expansion."""
         out: list[tuple[str, tuple[Value, ...]]] = []
@@ -75,6 +85,7 @@ class Plan:
             "plan": [s.to_json() for s in self.steps],
             "stats": self.stats,
             "lower_bound": self.lower_bound,
+            "gap": None if self.gap is None else round(self.gap, 4),
             "horizon": self.horizon,
         }
 
