@@ -280,6 +280,7 @@ def test_cli_satisficing_prints_the_gap(tmp_path: Path, capsys: pytest.CaptureFi
     assert main(["plan", SAES, path, "--satisficing"]) == 0
     text = capsys.readouterr().out
     assert f"lower bound {lower}, gap {100 * out['gap']:.1f}%" in text
+    assert "saes_bound.lp, search guidance saes_heuristic.lp (" in text
     if out["length"] == lower:
         assert "optimal plan (proven: its length is the lower bound)" in text
     else:

@@ -369,7 +369,8 @@ def _knowledge_line(k: dict[str, object]) -> str:
     """What the planner loaded besides the encoding, when it recognised a shipped model."""
     added = k.get("added")
     if added and isinstance(added, list):
-        return f"knowledge files added: {', '.join(map(str, added))} ({k['reason']})\n"
+        guided = f", search guidance {k['guidance']}" if k.get("guidance") else ""
+        return f"knowledge files added: {', '.join(map(str, added))}{guided} ({k['reason']})\n"
     if k.get("model"):
         return f"knowledge files: {k['reason']}\n"
     return ""
