@@ -115,6 +115,8 @@ satisficing() {
   # default), side by side in one run
   TIMEOUT=$t bench $db incremental "--satisficing" "SAES-satisficing=$B/saes.lp" $INST/satisficing-ext
   TIMEOUT=$t bench $db incremental "--satisficing --config auto" "SAES-satisficing-unguided=$B/saes.lp" $INST/satisficing-ext
+  # two threads: clingo's portfolio, one guided, one with its own heuristic (run it with JOBS=1)
+  TIMEOUT=$t bench $db incremental "--satisficing --threads 2" "SAES-satisficing-2-threads=$B/saes.lp" $INST/satisficing-ext
   "$M" report --db $db --format markdown --output $OUT/satisficing-${t}s-report.md
   # every stored plan against the domain's exact optimum and its lower bound
   .venv/bin/python - "$db" > $OUT/satisficing-${t}s-lengths.md <<'PY'

@@ -255,6 +255,16 @@ def test_satisficing_with_the_shipped_guidance_reports_its_gap_against_the_optim
         assert result.to_json()["gap"] == round(result.gap, 4)
 
 
+def test_the_guided_portfolio_on_two_threads_plans_within_the_domain(tmp_path: Path) -> None:
+    (inst,) = extended_instances(5, 6, 1, 34)
+    common = {"satisficing": True, "knowledge": True, "timeout": 120, "threads": 2}
+    result = plan(SAES, write(tmp_path, inst), lower_bound=lower_bound, **common)  # type: ignore[arg-type]
+    assert result.solved and replay(inst, result).ok
+    assert result.length is not None and result.length >= A.extended_optimum(inst)
+    assert result.optimal == (result.length == A.extended_lower_bound(inst))
+    assert result.stats["knowledge"]["guidance"] == "saes_heuristic.lp"
+
+
 def test_the_satisficing_guidance_keeps_every_plan_length(tmp_path: Path) -> None:
     # a #heuristic orders clingo's decisions only: with the guidance, there is a plan at the
     # exact optimum and none below it (the domain's dynamic programme as the oracle)

@@ -52,6 +52,8 @@ __all__ = [
 ]
 
 MODES = ("incremental", "restart")
+PORTFOLIO = Path(__file__).resolve().parent.parent / "data" / "portfolio" / "guided.txt"
+"""clingo's portfolio for the guided satisficing mode on several threads."""
 DEFAULT_BOUND = 256
 
 LowerBound = Callable[[str, int, Sequence[tuple[str, int]]], int | None]
@@ -100,7 +102,11 @@ def plan(
     start, bound = _horizons(prog, start_horizon, max_horizon, lower)
     options = _options(prog, threads, configuration, constants)
     guidance = _guidance(known, satisficing, mode, configuration)
-    if guidance:
+    if guidance and threads > 1:
+        # a portfolio: half the threads follow the guidance, half clingo's own heuristic,
+        # which finds some plans that the guidance leads away from
+        options.append(f"--configuration={PORTFOLIO}")
+    elif guidance:
         options.append("--heuristic=Domain")
     try:
         if bound < start:  # an admissible lower bound above the maximum: no plan up to it
