@@ -101,34 +101,16 @@ def plan(
     lower = _lower_bound(prog, lower_bound)  # reported whatever the start: how far off
     start, bound = _horizons(prog, start_horizon, max_horizon, lower)
     options = _options(prog, threads, configuration, constants)
-    guidance = _guidance(known, satisficing, mode, configuration)
-    if guidance and threads > 1:
-        # a portfolio: half the threads follow the guidance, half clingo's own heuristic,
-        # which finds some plans that the guidance leads away from
-        options.append(f"--configuration={PORTFOLIO}")
-    elif guidance:
-        options.append("--heuristic=Domain")
+    guidance = _guidance(known, satisficing, configuration)
+    if guidance:  # one-shot guidance: one fresh program per horizon
+        mode = "restart"
     try:
         if bound < start:  # an admissible lower bound above the maximum: no plan up to it
             found = Found("unsat")
         else:
-            engine: Incremental | Restart
-            if guidance:  # one-shot guidance: one fresh program per horizon
-                mode = "restart"
-                engine = Restart(prog, options, deadline, guidance)
-            elif mode == "incremental":
-                engine = Incremental(prog, options, deadline)
-            else:
-                engine = Restart(prog, options, deadline)
-            if satisficing and guidance:
-                # a guided one-shot solve finds its plan in seconds when it does, and each
-                # horizon is grounded afresh: two horizons open, the first with 4 s, every
-                # horizon up to a tenth above the start tried in turn
-                found = satisficing_search(engine, start, bound, deadline, 4.0, 2, 0.1)
-            elif satisficing:
-                found = satisficing_search(engine, start, bound, deadline)
-            else:
-                found = optimal(engine, start, bound, deadline)
+            found = _search(
+                prog, options, deadline, (mode, satisficing, guidance, threads), start, bound
+            )
     except Expired:
         found = Found("timeout")
     stats: dict[str, Any] = {
@@ -183,15 +165,41 @@ def _knowledge(
     return select(_files(encoding), list(constants or {}))
 
 
-def _guidance(
-    known: Knowledge | None, satisficing: bool, mode: str, configuration: str | None
-) -> str:
+def _search(
+    prog: Program,
+    options: list[str],
+    deadline: Deadline,
+    how: tuple[str, bool, str, int],
+    start: int,
+    bound: int,
+) -> Found:
+    """Solve from ``start`` to ``bound``; ``how`` is (mode, satisficing, guidance, threads)."""
+    mode, satisficing, guidance, threads = how
+    if guidance:
+        # on several threads a portfolio: half follow the guidance, half clingo's own
+        # heuristic, which finds some plans that the guidance leads away from
+        portfolio = f"--configuration={PORTFOLIO}"
+        extra = [portfolio] if threads > 1 else ["--heuristic=Domain"]
+        engine: Incremental | Restart = Restart(prog, [*options, *extra], deadline, guidance)
+        # a guided one-shot solve finds its plan in seconds when it does, and each horizon is
+        # grounded afresh: two horizons open, the first with 4 s, every horizon up to a tenth
+        # above the start tried in turn
+        return satisficing_search(engine, start, bound, deadline, 4.0, 2, 0.1)
+    if mode == "incremental":
+        engine = Incremental(prog, options, deadline)
+    else:
+        engine = Restart(prog, options, deadline)
+    if satisficing:
+        return satisficing_search(engine, start, bound, deadline)
+    return optimal(engine, start, bound, deadline)
+
+
+def _guidance(known: Knowledge | None, satisficing: bool, configuration: str | None) -> str:
     """The shipped model's search guidance (one-shot #heuristic directives) for the
     satisficing mode, or ''. With it the planner solves each horizon afresh (``restart``):
     measured on generated objects, the same directives in multi-shot form did not guide the
     incremental engine to the plans that the one-shot program finds in seconds. Not with a
     --config of the caller's own choosing: the guidance asks for clingo's domain heuristic."""
-    del mode  # either mode: the guidance is one-shot
     if known is None or known.guidance is None or not satisficing:
         return ""
     if configuration is not None:
