@@ -144,7 +144,7 @@ ANY = f"{P}any"  # stands for every value of a parameter that no step of its mac
 class Context:
     """Everything one instance's checks need: both encodings, the macros, the fluents."""
 
-    def __init__(self, setup: Setup, instance: str, deadline: Deadline) -> None:
+    def __init__(self, setup: Setup, instance: str, deadline: Deadline | None) -> None:
         self.setup = setup
         fluent_keys = {(f.name, f.arity + 1) for f in setup.fluents}
         self.base = setup.base

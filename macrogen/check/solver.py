@@ -56,8 +56,8 @@ class Solver:
     """clingo calls through the one clingo edge, under the check's :class:`Deadline`,
     counted and timed by kind."""
 
-    def __init__(self, deadline: Deadline, stats: dict[str, float]) -> None:
-        self.deadline = deadline
+    def __init__(self, deadline: Deadline | None, stats: dict[str, float]) -> None:
+        self.deadline = deadline if deadline is not None else Deadline(None)
         self.stats = stats
 
     def left(self) -> float | None:

@@ -345,9 +345,13 @@ def render(result: Plan) -> str:
     if result.status == "timeout":
         return f"{head}time out before a plan was found: {timing}\n"
     kind = "optimal plan" if result.optimal else "plan"
+    if result.optimal and s.get("satisficing"):
+        kind = "optimal plan (proven: its length is the lower bound)"
     lines = [f"{kind} of {result.length} steps: {timing}"]
     if result.lower_bound is not None:
         lines[0] += f", lower bound {result.lower_bound}"
+    if result.gap is not None:
+        lines[0] += f", gap {100 * result.gap:.1f}%"
     lines[0] += f", start {s['start_horizon']}"
     width = len(str(max((st.step for st in result.steps), default=0)))
     for st in result.steps:
@@ -363,7 +367,8 @@ def _knowledge_line(k: dict[str, object]) -> str:
     """What the planner loaded besides the encoding, when it recognised a shipped model."""
     added = k.get("added")
     if added and isinstance(added, list):
-        return f"knowledge files added: {', '.join(map(str, added))} ({k['reason']})\n"
+        guided = f", search guidance {k['guidance']}" if k.get("guidance") else ""
+        return f"knowledge files added: {', '.join(map(str, added))}{guided} ({k['reason']})\n"
     if k.get("model"):
         return f"knowledge files: {k['reason']}\n"
     return ""
