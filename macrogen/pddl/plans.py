@@ -1,0 +1,162 @@
+"""Plans both ways between PDDL plan files and macrogen's plans, and their replay.
+
+A PDDL plan file (what Fast Downward writes: one ``(action obj ...)`` per line, ``;``
+comments) over an exported domain maps back by the export's names (:class:`Export`): the
+action and its first arguments, the encoding's parameters (the export's own parameters, a
+wildcard's or a computed argument's, are left out), a macro step expanded by its ``%@macro``
+comment. Either way, the plan is replayed on the encoding as written before it is reported:
+a plan that does not replay is a :class:`~macrogen.errors.PlanError`.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+
+import clingo
+
+from macrogen.errors import InputError, PlanError, SourceLocation
+from macrogen.fileio import read_text
+from macrogen.model import Cmp, Domain, Num, Str, Sym, Term, Var
+from macrogen.pddl.export import Export
+from macrogen.pddl.grounding import term_of
+from macrogen.plan.program import Program
+from macrogen.plan.reading import value
+from macrogen.plan.replay import replay, replay_expansion
+from macrogen.plan.result import PlanStep, Value
+
+__all__ = [
+    "first_step",
+    "pddl_plan_text",
+    "read_pddl_plan",
+    "read_pddl_plan_text",
+    "replay_steps",
+    "steps_of",
+]
+
+_STEP = re.compile(r"\(\s*([^()\s]+)((?:\s+[^()\s]+)*)\s*\)")
+
+
+def _symbol(t: Term) -> clingo.Symbol:
+    return clingo.parse_term(str(t))
+
+
+def read_pddl_plan(path: str, export: Export, program: Program) -> list[PlanStep]:
+    """The steps of the PDDL plan file ``path`` (``InputError`` at the place of a line
+    that is not a step of the exported domain)."""
+    return read_pddl_plan_text(read_text(path, "PDDL plan"), path, export, program)
+
+
+def read_pddl_plan_text(text: str, path: str, export: Export, program: Program) -> list[PlanStep]:
+    steps: list[PlanStep] = []
+    for n, line in enumerate(text.splitlines(), 1):
+        body = line.split(";", 1)[0]
+        if not body.strip():
+            continue
+        col = len(body) - len(body.lstrip()) + 1
+        where = SourceLocation(path, n, col)
+        m = _STEP.fullmatch(body.strip())
+        if m is None:
+            raise InputError("expected a step '(action object ...)'", where)
+        steps.append(_step(export, program, len(steps), m.group(1), m.group(2).split(), where))
+    return steps
+
+
+def _step(
+    export: Export, program: Program, k: int, name: str, words: list[str], where: SourceLocation
+) -> PlanStep:
+    action = export.action_of(name)
+    if action is None:
+        raise InputError(f"'{name}' is no action of the exported domain", where)
+    if len(words) != len(action.params):
+        raise InputError(
+            f"{name} takes {len(action.params)} objects, the step gives {len(words)}", where
+        )
+    args: list[Value] = []
+    for w in words[: action.arity]:
+        t = export.value_of(w)
+        if t is None:
+            raise InputError(f"'{w}' is no object of the exported problem", where)
+        args.append(value(_symbol(t)))
+    macro = program.macros.get(action.name)
+    expands = macro.expand(tuple(args)) if macro is not None else None
+    return PlanStep(k, action.name, tuple(args), expands)
+
+
+def _value_symbol(v: Value) -> clingo.Symbol:
+    """A plan's argument as clingo reads it (as the replay of macrogen plan does)."""
+    if isinstance(v, int):
+        return clingo.Number(v)
+    try:
+        return clingo.parse_term(v)
+    except RuntimeError:
+        return clingo.String(v)
+
+
+def _term(v: Value, export: Export) -> Term:
+    for t in (Num(v),) if isinstance(v, int) else (Sym(v), Str(v)):
+        if t in export.objects.forward:
+            return t
+    return term_of(_value_symbol(v))
+
+
+def pddl_plan_text(steps: Sequence[PlanStep], export: Export, *, expand: bool) -> str:
+    """``steps`` as a PDDL plan over the export (macro steps as their simple steps when
+    ``expand``); refused for an action with parameters of the export's own, whose values
+    the plan does not give."""
+    lines = []
+    for s in steps:
+        parts = s.expands_to if expand and s.expands_to is not None else ((s.action, s.args),)
+        for name, args in parts:
+            action = next((a for a in export.actions if a.name == name), None)
+            if action is None:
+                raise InputError(f"the plan's action {name} is no action of the encoding")
+            if len(action.params) != action.arity:
+                raise InputError(
+                    f"{name} has parameters of the export's own (a wildcard or a computed "
+                    "argument): the plan does not give their values"
+                )
+            words = [export.preds.forward[("action", name)]]
+            words += [export.objects.value(_term(v, export)) for v in args]
+            lines.append(f"({' '.join(words)})")
+    lines.append(f"; cost = {len(lines)} (unit cost)")
+    return "\n".join(lines) + "\n"
+
+
+def first_step(domain: Domain) -> int:
+    """The first step at which the actions may occur (``T > 0``: 1), for the replay."""
+    low = 0
+    for a in domain.actions:
+        for b in a.time_guard:
+            if not (isinstance(b, Cmp) and b.left == Var(domain.time_var)):
+                continue
+            if isinstance(b.right, Num) and b.op in (">", ">="):
+                low = max(low, b.right.value + (1 if b.op == ">" else 0))
+    return low
+
+
+def replay_steps(program: Program, steps: Sequence[PlanStep], offset: int = 0) -> bool:
+    """Replay ``steps`` (one action a step, from ``offset``) on the encoding as written;
+    :class:`PlanError` when it does not. True when a macro plan's expansion replayed too."""
+    atoms = [(s.action, tuple(map(_value_symbol, s.args)), offset + i) for i, s in enumerate(steps)]
+    try:
+        replay(program, atoms, offset + len(steps))
+    except PlanError:
+        raise PlanError(
+            f"the plan of {len(steps)} steps does not replay on the encoding as written: "
+            "with exactly its actions, one a step, the program has no answer set"
+        ) from None
+    return bool(program.macros) and offset == 0 and replay_expansion(program, steps)
+
+
+def steps_of(raw: Sequence[dict[str, object]], program: Program) -> list[PlanStep]:
+    """Plan steps from the JSON steps of a plan file (macro steps expanded anew)."""
+    out = []
+    for k, s in enumerate(raw):
+        name = str(s["action"])
+        args_raw = s.get("args", [])
+        assert isinstance(args_raw, list)
+        args = tuple(a if isinstance(a, int) else str(a) for a in args_raw)
+        macro = program.macros.get(name)
+        out.append(PlanStep(k, name, args, macro.expand(args) if macro is not None else None))
+    return out
