@@ -34,6 +34,7 @@ _ORDER = (
     "generate",
     "parse",
     "compose",
+    "export",
     "regenerate",
     "plan",
     "check",
@@ -56,6 +57,8 @@ HELP = {
     "suggest": "suggest macros from solved plans or from the dependency graph",
     "execute": "plan, execute in a simulated world with faults, observe and re-plan",
     "show": "draw an instance, or a plan on it (svg, png: a grid of frames; gif: an animation)",
+    "export": "write the PDDL domain (and problem) of an encoding",
+    "planfile": "map a plan between macrogen's JSON and a PDDL plan file (either way)",
     "validate": "check instances (every inconsistency, with its place), or replay a plan on one",
 }
 """Each command's help line in ``macrogen --help``, the same as its ``register()`` gives (a

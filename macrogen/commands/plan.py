@@ -117,6 +117,21 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         metavar="NAME=VALUE",
         help="set a #const of the program, like clingo's -c (repeatable)",
     )
+    p.add_argument(
+        "--backend",
+        choices=("clingo", "fd"),
+        default="clingo",
+        help="the planner: clingo (the default), or Fast Downward on the encoding exported "
+        "to PDDL, its plan replayed on the encoding (the optional extra macrogen[fd])",
+    )
+    p.add_argument(
+        "--fd-config",
+        default=None,
+        metavar="NAME",
+        help="with --backend fd: hmax (A* h^max, optimal; the default), blind (optimal), "
+        "lmcut (optimal; no conditional effects), lama-first (satisficing; the default "
+        "with --satisficing)",
+    )
     add_dialect_option(p)
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
     p.add_argument(
@@ -259,6 +274,12 @@ def _checked(instances: list[str]) -> list[tuple[str, DomainPlugin]]:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.backend == "fd":
+        from macrogen.commands._fd import run_fd_backend
+
+        return run_fd_backend(args)
+    if args.fd_config is not None:
+        raise InputError("--fd-config is for --backend fd")
     files = [Named.of("the encoding", args.encoding)]
     files += [Named.of("--add", f) for f in args.add]
     files += [Named.of("an instance", f) for f in args.instance]
