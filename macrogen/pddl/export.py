@@ -106,8 +106,8 @@ class _Writer:
         return Action(
             self.x.preds.name(("action", a.name), a.name),
             params,
-            precondition=_conj(pre) if pre else None,
-            effect=_conj(effects) if effects else None,
+            precondition=_conj(pre) if pre else And(),
+            effect=_conj(effects) if effects else And(),
         )
 
 

@@ -81,12 +81,13 @@ def check_fragment(domain: Domain) -> None:
             continue
         if s.role == Role.OTHER:
             raise InputError(
-                f"'{s.text.strip()[:60]}' has no PDDL form (it changes which plans clingo "
+                f"'{_short(s.text)}' has no PDDL form (it changes which plans clingo "
                 "returns); docs/pddl.md",
                 s.location,
             )
         if s.role not in _FOLDED:
-            raise InputError(f"{_WHAT.get(s.role, str(s.role))} has no PDDL form", s.location)
+            what = _WHAT.get(s.role, str(s.role))
+            raise InputError(f"'{_short(s.text)}': {what} has no PDDL form", s.location)
     if not one_per_step and len(domain.actions) > 0:
         raise InputError(
             "the encoding lets several actions share a step (no constraint of at most one "
@@ -96,6 +97,11 @@ def check_fragment(domain: Domain) -> None:
         )
     for a in domain.actions:
         _check_time_guard(domain, a.name, a.time_guard, a.location)
+
+
+def _short(text: str) -> str:
+    one = " ".join(text.split())
+    return one if len(one) <= 60 else one[:57] + "..."
 
 
 def _one_per_step(domain: Domain, s: Statement) -> bool:

@@ -35,6 +35,7 @@ from macrogen.model import (
     Str,
     Sym,
     Term,
+    Var,
 )
 from macrogen.pddl.lifted import LiftedAction, Relation, is_simple
 from macrogen.plan.program import Program
@@ -86,12 +87,16 @@ class _Program:
     def body(self, parts: Sequence[BodyLit]) -> list[str]:
         return [t for t in (self.lit(b) for b in parts) if t is not None]
 
-    def head_args(self, atom: Atom, body: list[str]) -> tuple[list[str], list[str]]:
-        """The head's arguments (a computed one as a variable), and the checks of those."""
+    def head_args(
+        self, atom: Atom, body: list[str], bound: set[str]
+    ) -> tuple[list[str], list[str]]:
+        """The head's arguments (a computed one as a variable), and the checks of those: a
+        value is computed unless it is a constant or a variable of a positive atom
+        (``bound``), which holds only values of the instance."""
         args: list[str] = []
         computed: list[str] = []
         for t in atom.args:
-            if is_simple(t, self.consts):
+            if is_simple(t, self.consts) and (not isinstance(t, Var) or t.name in bound):
                 args.append(str(t))
             else:
                 self.count += 1
@@ -104,8 +109,16 @@ class _Program:
     def reach(self, a: ActionSchema) -> None:
         top = [*a.static, *(Lit(p) for p in a.pre)]
         for e in (*a.add, *a.conditional):
-            body = self.body([*top, *e.condition])
-            args, computed = self.head_args(e.atom, body)
+            parts = [*top, *e.condition]
+            body = self.body(parts)
+            bound = {
+                x.name
+                for b in parts
+                if isinstance(b, Lit) and b.sign == POS
+                for x in b.atom.args
+                if isinstance(x, Var)
+            }
+            args, computed = self.head_args(e.atom, body, bound)
             head = f"{P}r_{e.atom.pred}({','.join(args)})" if args else f"{P}r_{e.atom.pred}"
             guard = [f"{P}obj({v})" for v in computed]
             self.lines.append(f"{head} :- {', '.join([*body, *guard])}.")
@@ -198,7 +211,10 @@ def ground_facts(
     _universe(prog, constants)
     for a in domain.actions:
         prog.reach(a)
-    parts = [("base", "\n".join(base), _where(program)), (P + "reach", "\n".join(prog.lines), None)]
+    parts = [
+        ("base", "\n".join(base), _where(program)),
+        (P + "reach", "\n".join(prog.lines), _first_action(domain)),
+    ]
     for la in actions:
         for r in la.relations:
             parts.append((f"{P}p{len(parts)}", _relation_rule(prog, r), r.location))
@@ -206,6 +222,10 @@ def ground_facts(
         parts.append((f"{P}p{len(parts)}", text, loc))
     model = _solve(parts)
     return _read(domain, actions, model)
+
+
+def _first_action(domain: Domain) -> SourceLocation | None:
+    return domain.actions[0].location if domain.actions else None
 
 
 def _where(program: Program) -> SourceLocation:

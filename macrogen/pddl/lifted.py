@@ -220,6 +220,13 @@ def lift_action(domain: Domain, consts: frozenset[str], schema: ActionSchema) ->
     """``schema`` in PDDL's fragment, or :class:`InputError` at the place of what is not."""
     lf = _Lifter(domain, consts, schema)
     _refuse_state_readers(lf, schema)
+    for b in schema.static:
+        if domain.time_var in set(b.vars()):
+            raise InputError(
+                f"the step condition '{b}' of {schema.name} has no PDDL form (a PDDL action "
+                "may occur at any step)",
+                schema.location,
+            )
     top = _Scope()
     for b in schema.static:
         lf.condition(b, top, schema.location)
