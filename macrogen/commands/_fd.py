@@ -14,7 +14,7 @@ from macrogen.plan.result import Plan
 __all__ = ["render_fd", "run_fd_backend"]
 
 # the options of the clingo planner that have no meaning for Fast Downward, with their defaults
-_CLINGO_ONLY = {
+_CLINGO_ONLY: dict[str, tuple[str, object]] = {
     "mode": ("--mode", "incremental"),
     "max_horizon": ("--max-horizon", None),
     "start_horizon": ("--start-horizon", None),

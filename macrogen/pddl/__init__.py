@@ -60,8 +60,8 @@ def pddl_outputs(args: Namespace, compositions: Sequence[Composition]) -> list[t
     problems: list[str] = list(getattr(args, "problem", None) or [])
     if not is_pddl(args.base):
         raise InputError(
-            "writing a PDDL domain from an ASP encoding is not implemented (issue 15): "
-            "compose a PDDL base, or write OUT.lp",
+            "compose writes an ASP encoding for an ASP base: write OUT.lp, then "
+            "'macrogen export OUT.lp --pddl DIR' writes its PDDL domain (docs/pddl.md)",
             SourceLocation(args.out),
         )
     if to == "pddl" and not is_pddl(args.out):

@@ -32,6 +32,7 @@ from macrogen.model import (
     Lit,
     Num,
     Role,
+    Rule,
     Str,
     Sym,
     Term,
@@ -160,13 +161,14 @@ def _relation_rule(prog: _Program, r: Relation) -> str:
     return f"{head} :- {', '.join(body)}."
 
 
-def _goal_rules(domain: Domain) -> list[tuple[str, SourceLocation]]:
+def _goal_rules(
+    domain: Domain, goals: Sequence[tuple[Rule | None, SourceLocation]]
+) -> list[tuple[str, SourceLocation]]:
     """One rule per goal constraint: ``macrogen_x_goal(K,sign,f(args)) :- static part``."""
     out = []
-    for k, s in enumerate(st for st in domain.statements if st.role == Role.GOAL):
-        rule = s.rule
+    for k, (rule, where) in enumerate(goals):
         if rule is None:
-            raise InputError("this goal has no PDDL form (macrogen cannot read it)", s.location)
+            raise InputError("this goal has no PDDL form (macrogen cannot read it)", where)
         fluent = [
             b
             for b in rule.body
@@ -177,17 +179,17 @@ def _goal_rules(domain: Domain) -> list[tuple[str, SourceLocation]]:
             raise InputError(
                 "this goal constraint has no PDDL form: a PDDL goal is a conjunction of "
                 "literals, a constraint forbids one fluent literal (over statics) at the horizon",
-                s.location,
+                where,
             )
         (g,) = fluent
         assert isinstance(g, Lit)
         atom = Atom(g.atom.pred, g.atom.args[:-1])
         if not domain.is_fluent(atom) or g.atom.neg:
-            raise InputError(f"the goal reads {g.atom.pred}, which is no fluent", s.location)
+            raise InputError(f"the goal reads {g.atom.pred}, which is no fluent", where)
         sign = "pos" if g.sign == NOT else "neg"
         term = f"{atom.pred}({','.join(map(str, atom.args))})" if atom.args else atom.pred
         body = ", ".join(str(b) for b in rest) or "#true"
-        out.append((f"{P}goal({k},{sign},{term}) :- {body}.", s.location))
+        out.append((f"{P}goal({k},{sign},{term}) :- {body}.", where))
     return out
 
 
@@ -201,13 +203,16 @@ def ground_facts(
     """The facts of the instance of ``program`` for the lifted ``actions``."""
     prog = _Program(domain, consts)
     base = [s.internal_text for s in domain.statements if s.role in _FACT_ROLES]
-    base += [
-        s.internal_text
-        for s in program.parsed.statements
-        if s.location.file in program.instance_files
-        and s.kind != "program"
-        and s.kind not in PASSING_KINDS
-    ]
+    goals = [(s.rule, s.location) for s in domain.statements if s.role == Role.GOAL]
+    for s in program.parsed.statements:
+        if s.location.file not in program.instance_files or s.kind == "program":
+            continue
+        if s.kind in PASSING_KINDS:
+            continue
+        if s.rule is not None and s.rule.head is None and _reads_time(domain, s.rule):
+            goals.append((s.rule, s.location))  # a goal given by the instance
+        else:
+            base.append(s.internal_text)
     _universe(prog, constants)
     for a in domain.actions:
         prog.reach(a)
@@ -218,10 +223,17 @@ def ground_facts(
     for la in actions:
         for r in la.relations:
             parts.append((f"{P}p{len(parts)}", _relation_rule(prog, r), r.location))
-    for text, loc in _goal_rules(domain):
+    for text, loc in _goal_rules(domain, goals):
         parts.append((f"{P}p{len(parts)}", text, loc))
     model = _solve(parts)
     return _read(domain, actions, model)
+
+
+def _reads_time(domain: Domain, rule: Rule) -> bool:
+    return any(
+        isinstance(b, Lit) and domain.time_index(b.atom.pred, len(b.atom.args)) is not None
+        for b in rule.body
+    )
 
 
 def _first_action(domain: Domain) -> SourceLocation | None:

@@ -17,6 +17,13 @@ from macrogen.model import Fn, Num, Str, Sym, Term
 __all__ = ["Namer", "word"]
 
 _BAD = re.compile(r"[^a-z0-9_-]")
+# the words of PDDL's syntax, which no name of the export takes
+RESERVED = frozenset(
+    {
+        *("and", "or", "not", "imply", "when", "forall", "exists", "either", "object"),
+        *("define", "domain", "problem", "increase", "decrease", "assign"),
+    }
+)
 
 
 def word(text: str) -> str:
@@ -43,7 +50,7 @@ class Namer:
     def __init__(self, reserved: Iterable[str] = ()) -> None:
         self.forward: dict[object, str] = {}
         self.back: dict[str, object] = {}
-        self.taken = set(reserved)
+        self.taken = set(RESERVED) | set(reserved)
 
     def name(self, key: object, preferred: str) -> str:
         if key in self.forward:
