@@ -474,3 +474,13 @@ def test_fd_missing_says_how_to_install(monkeypatch: pytest.MonkeyPatch) -> None
     monkeypatch.setattr(fd.importlib.util, "find_spec", lambda _name: None)
     with pytest.raises(InputError, match=r"pip install 'macrogen\[fd\]'"):
         fd.fd_driver()
+
+
+def test_a_local_constraint_on_one_literal_is_a_precondition(tmp_path: Path) -> None:
+    enc = tmp_path / "enc.lp"
+    enc.write_text(_PARALLEL + _ONE + ":- a(X,T), X = 2.\n:- a(X,T), not q(X).\n")
+    text = export_encoding([str(enc)]).domain_text
+    assert "(not (= ?x n2))" in text and "(q ?x)" in text
+    enc.write_text(_PARALLEL + _ONE + ":- a(X,T), f(Y,T), Y != X.\n")
+    with pytest.raises(InputError, match="the local constraint"):
+        export_encoding([str(enc)])

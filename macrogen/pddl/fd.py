@@ -58,7 +58,7 @@ CONFIGS = {
 }
 DEFAULT_OPTIMAL = "hmax"
 DEFAULT_SATISFICING = "lama-first"
-_GRACE_S = 5.0  # past its own time limit, the driver's session is killed after this long
+_GRACE_S = 0.5  # past the time limit, the driver's session is killed after this long (as plan's)
 
 
 @dataclass(frozen=True)

@@ -19,10 +19,11 @@ from macrogen.model import (
     Cmp,
     CondLit,
     Domain,
+    Interval,
     Lit,
     Num,
     Role,
-    Statement,
+    Rule,
     Sym,
     Term,
     Var,
@@ -49,11 +50,11 @@ _FOLDED = {
     Role.EXTERNAL,
     Role.DEFINED,
     Role.UNUSED,
+    Role.LOCAL,  # a precondition when it is on one literal (macrogen.pddl.lifted)
 }
 _WHAT = {
     Role.DERIVED: "a predicate derived from the state within a step (PDDL's :derived-predicates)",
     Role.HELPER: "an auxiliary of a local constraint",
-    Role.LOCAL: "a local constraint on an action",
     Role.CONSTRAINT: "a constraint over the states (PDDL has no state constraints)",
 }
 
@@ -74,7 +75,10 @@ def check_fragment(domain: Domain) -> None:
     """Raise :class:`InputError` at the first part of the program outside the fragment."""
     one_per_step = False
     for s in domain.statements:
-        if s.role in (Role.CONCURRENCY, Role.CONSTRAINT) and _one_per_step(domain, s):
+        # a choice over several actions with the bound 1 stands for a constraint (its extra)
+        if any(_one_per_step(domain, r) for r in s.extra):
+            one_per_step = True
+        if s.role in (Role.CONCURRENCY, Role.CONSTRAINT) and _one_per_step(domain, s.rule):
             one_per_step = True
             continue
         if s.role == Role.OTHER and s.internal_text.lstrip().startswith(("#heuristic", "#show")):
@@ -104,10 +108,9 @@ def _short(text: str) -> str:
     return one if len(one) <= 60 else one[:57] + "..."
 
 
-def _one_per_step(domain: Domain, s: Statement) -> bool:
-    """``s`` forbids two actions in one step and allows one, over every action (directly
+def _one_per_step(domain: Domain, rule: Rule | None) -> bool:
+    """``rule`` forbids two actions in one step and allows one, over every action (directly
     or through their registries)."""
-    rule = s.rule
     if rule is None or rule.head is not None:
         return False
     aggs = [b for b in rule.body if isinstance(b, Agg)]
@@ -172,6 +175,8 @@ def _check_time_guard(
             continue
         if isinstance(b, Cmp) and b.op in ("<", "<=", ">", ">=") and _bound(domain, b):
             continue
+        if isinstance(b, Cmp) and b.op == "=" and _bound(domain, b, interval=True):
+            continue  # T = 0..horizon-1, in a multi-shot program's internal form
         raise InputError(
             f"the step condition '{b}' of {action} has no PDDL form (a PDDL action may "
             "occur at any step)",
@@ -179,13 +184,22 @@ def _check_time_guard(
         )
 
 
-def _bound(domain: Domain, b: Cmp) -> bool:
+def _bound(domain: Domain, b: Cmp, interval: bool = False) -> bool:
     t = domain.time_var
     sides = [b.left, b.right]
     if Var(t) not in sides:
         return False
     other = b.right if b.left == Var(t) else b.left
-    return set(_names(other)) <= {domain.horizon} and not list(_vars(other))
+    if interval:
+        if not isinstance(other, Interval):
+            return False
+        return all(_bounding(domain, x) for x in (other.lo, other.hi))
+    return _bounding(domain, other)
+
+
+def _bounding(domain: Domain, term: Term) -> bool:
+    """``term`` is a number or the horizon constant, with arithmetic."""
+    return set(_names(term)) <= {domain.horizon} and not list(_vars(term))
 
 
 def _names(term: Term) -> list[str]:

@@ -234,6 +234,8 @@ def lift_action(domain: Domain, consts: frozenset[str], schema: ActionSchema) ->
         lf.condition(Lit(a), top, schema.location)
     for a in schema.pre_neg:
         lf.condition(Lit(a, NOT), top, schema.location)
+    for b, where in _constraint_conditions(lf, schema):
+        lf.condition(b, top, where)
     pre = [*top.plain, *lf.relations_of(top, schema.location, "pre")]
     effects = [
         _effect(lf, e, top, add)
@@ -256,9 +258,33 @@ def lift_action(domain: Domain, consts: frozenset[str], schema: ActionSchema) ->
 def _refuse_state_readers(lf: _Lifter, s: ActionSchema) -> None:
     if s.pre_other:
         raise lf.refuse(f"the condition '{s.pre_other[0]}' (an aggregate or a conditional literal)")
-    if s.constraints:
-        c = s.constraints[0]
-        raise lf.refuse(f"the local constraint '{c}'", c.location)
+
+
+def _constraint_conditions(
+    lf: _Lifter, s: ActionSchema
+) -> list[tuple[BodyLit, SourceLocation | None]]:
+    """A local constraint ``:- a(X), l(X)`` on one literal over the action's parameters is
+    the precondition ``not l(X)``; one over more literals, an auxiliary or another variable
+    (a condition on every value) is refused."""
+    out: list[tuple[BodyLit, SourceLocation | None]] = []
+    for c in s.constraints:
+        (b, *more) = c.body or (None,)
+        ok = b is not None and not more and not c.helpers and isinstance(b, Lit | Cmp)
+        if ok and isinstance(b, Lit):
+            ok = b.sign in (POS, NOT) and not any(
+                isinstance(t, Var) and t.is_wild for t in b.atom.args
+            )
+        if not ok or b is None or not set(b.vars()) <= set(s.params):
+            raise lf.refuse(
+                f"the local constraint '{c}' (a precondition over several literals, an "
+                "auxiliary or a variable that is no parameter)",
+                c.location,
+            )
+        if isinstance(b, Cmp):
+            out.append((b.negated(), c.location))
+        elif isinstance(b, Lit):
+            out.append((Lit(b.atom, NOT if b.sign == POS else POS), c.location))
+    return out
 
 
 def _effect(lf: _Lifter, e: Effect, top: _Scope, add: bool) -> LiftedEffect:
