@@ -4,7 +4,8 @@
 # scale (issue 16, not in all): the default configuration against the plain procedure on a small
 # subset, about 15 minutes (SCALE=full: the default one on the whole layout, hours). Results go to
 # benchmarks/results/SECTION.sqlite (an interrupted run resumes); reports to
-# benchmarks/results/SECTION-*.md and cactus plots next to them.
+# benchmarks/results/SECTION-*.md and cactus plots next to them. fd (issue 15, not in all, needs
+# the extra .[fd]): clingo against Fast Downward on 6 objects, benchmarks/results/fd.tsv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 M=${MACROGEN:-.venv/bin/macrogen}
@@ -101,13 +102,40 @@ scale() {
   "$M" report --db $db --format markdown --output $OUT/scale-report.md --plot $OUT/scale-cactus.png --log-y
 }
 
+fd() {
+  # issue 15: clingo and Fast Downward (the extra .[fd]) on the same generated objects, one run
+  # each, serially; the wall time of the whole command, and what its JSON says
+  local out=$OUT/fd.tsv
+  "$M" generate --model extended --links 4,6,8 --angles 4,8 --per-class 1 --seed 0 --out $INST/fd-ext
+  printf "instance\tplanner\tencoding\tstatus\tlength\toptimal\twall_s\n" > $out
+  local runs=("clingo||saes" "clingo-sat|--satisficing|saes" "clingo||maes" "fd-hmax|--backend fd|saes"
+    "fd-blind|--backend fd --fd-config blind|saes" "fd-lama|--backend fd --satisficing|saes"
+    "fd-hmax|--backend fd|maes")
+  for inst in $(find $INST/fd-ext -name '*.lp' | sort); do
+    for run in "${runs[@]}"; do
+      IFS='|' read -r name opts enc <<< "$run"
+      local file=$B/saes.lp
+      [ "$enc" = maes ] && file=$G/maes.lp
+      local t0 t1 json
+      t0=$(date +%s.%N)
+      # shellcheck disable=SC2086
+      json=$("$M" plan $file "$inst" --timeout "$TIMEOUT" --json $opts 2>/dev/null | tail -1 || true)
+      t1=$(date +%s.%N)
+      printf "%s\t%s\t%s\t%s\t%s\n" "$inst" "$name" "$enc" \
+        "$(echo "$json" | .venv/bin/python -c 'import json,sys; d=json.load(sys.stdin); print(d["status"], d["length"], d["optimal"], sep="\t")' 2>/dev/null || echo error)" \
+        "$(echo "$t1 - $t0" | bc)" >> $out
+    done
+  done
+}
+
 for section in "${@:-all}"; do
   case "$section" in
     planner) planner ;;
     macros) macros ;;
     study) study ;;
     scale) scale ;;
+    fd) fd ;;
     all) planner; macros; study ;;
-    *) echo "unknown section: $section (planner, macros, study, scale, all)" >&2; exit 2 ;;
+    *) echo "unknown section: $section (planner, macros, study, scale, fd, all)" >&2; exit 2 ;;
   esac
 done
