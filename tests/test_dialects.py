@@ -13,16 +13,19 @@ from pathlib import Path
 
 import clingo
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from macrogen.asp import parse_program
 from macrogen.check import check
 from macrogen.cli import main
-from macrogen.errors import ClassificationError, InputError
-from macrogen.model import Role
+from macrogen.errors import ClassificationError, CompositionError, InputError
+from macrogen.model import Expansion, Fn, Num, Role, Step, Sym, Term, Var, term_vars
 from macrogen.parse import load_domain, read_domain_text
 from macrogen.pipeline import compile_macros
 from macrogen.plan import load_program, plan
 from macrogen.plan.program import internal_text
+from macrogen.walk import subst_term
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data" / "dialects"
@@ -304,6 +307,31 @@ def test_the_studys_hand_written_maes_is_not_its_sequences(tmp_path: Path) -> No
     assert grasp and any("in_centre(3) holds" in (c.parted or "") for c in grasp)
 
 
+@needs_study
+def test_check_on_the_command_line_takes_the_studys_spec_with_its_unused_joint(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """`compose` refuses a parameter that no step uses; `check` compares it over all of its
+    values, so the command's own look at the spec must not refuse it."""
+    enc = STUDY / "encodings"
+    spec = Path(__file__).parent / "data" / "dialects" / "study.macros"
+    words = [
+        "check",
+        str(enc / "saes_encoding_only_single.asp"),
+        str(enc / "maes_encoding_only_macros.asp"),
+        "--instances",
+        str(STUDY / "instances" / "extended" / "4_4" / "p_4_4-n1.asp"),
+        "--spec",
+        str(spec),
+        "--depth",
+        "1",
+        "--no-plan-level",
+    ]
+    assert main(words) == 1
+    out = capsys.readouterr().out
+    assert "NOT EQUIVALENT" in out and "linkToCentral_Grasp(3,4,chk__any,3," in out
+
+
 # ---------------------------------------------------------------------------------------------
 # reified fluents and actions (holds(on(X,Y),T), occurs(move(X,Y),T)), the action at t
 # reading t-1, one generic choice over action/1, deletes through del/2
@@ -349,3 +377,179 @@ def test_a_meta_encoding_deletes_every_value_of_a_modified_variable() -> None:
     )
     (occurs,) = read_domain_text(text, "meta.lp").actions
     assert [str(e.atom) for e in occurs.delete] == ["holds(V,_)"]
+
+
+def test_a_macro_over_reified_actions_names_its_cases_by_their_terms(tmp_path: Path) -> None:
+    """`occurs(move(X,Y))` in a spec binds the generic action to its case `move`: the macro
+    takes the blocks as parameters, plans in one step, expands to the two moves, and is
+    equivalent to its sequence; with one of its preconditions dropped, it is not."""
+    spec = tmp_path / "tower.macros"
+    spec.write_text("macro tower(X,Y,Z) = occurs(move(X,Y)) ; occurs(move(Z,X)).\n")
+    out = tmp_path / "tower.lp"
+    text = compile_macros(REIFIED, str(spec)).text()
+    out.write_text(text)
+    result = plan(str(out), THREE, timeout=60)
+    assert result.solved and result.length == 1
+    (step,) = result.steps
+    assert (step.action, step.args) == ("tower", ("b", "c", "a"))
+    assert step.expands_to == (("occurs", ("move(b,c)",)), ("occurs", ("move(a,b)",)))
+    assert check(REIFIED, str(out), [THREE], depth=2).exit_status in (0, 4)
+    # the second move's "nothing on the block moved" dropped: the macro may move a covered
+    # block (the first move's is implied by the second's: moving X leaves what is on X)
+    rule = next(
+        ln
+        for ln in text.splitlines()
+        if ln.startswith(":- tower(") and "tower__holds_2(X,Y,Z,on(Z_s2,X_s2),T)" in ln
+    )
+    wrong = tmp_path / "wrong.lp"
+    wrong.write_text(text.replace(rule + "\n", ""))
+    assert check(REIFIED, str(wrong), [THREE], depth=2).exit_status == 1
+
+
+def test_a_spec_step_may_bind_a_parameter_to_a_function_term() -> None:
+    from macrogen.spec import parse_spec
+
+    (m,) = parse_spec('macro t(X,Y) = occurs(move(X,f(Y,1))) ; occurs(stack("s",_)).')
+    assert str(m) == 'macro t(X,Y) = occurs(move(X,f(Y,1))) ; occurs(stack("s",_)).'
+
+
+# ---------------------------------------------------------------------------------------------
+# every problem of a file at once
+
+
+TWO_PROBLEMS = """\
+#const timemax = 3.
+time(0..timemax).
+{ a(X,T) } :- item(X), time(T), T < timemax.
+{ b(X,T) } :- item(X), time(T), T < timemax.
+p(X,T+1) :- a(X,T).
+q(X,T+1) :- a(X,T), b(X,T).
+p(X,T+1) :- p(X,T), not a(X,T), time(T), T < timemax.
+r(X,T+1) :- b(X,T), a(Y,T).
+"""
+
+
+def test_the_reader_reports_every_problem_of_a_file_at_once(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "two.lp"
+    path.write_text(TWO_PROBLEMS)
+    with pytest.raises(ClassificationError) as err:
+        load_domain(str(path))
+    problems = getattr(err.value, "problems", ())
+    assert [(p.location.line if p.location else 0) for p in problems] == [6, 8]
+    assert "(and 1 more problem)" in err.value.message
+    assert main(["parse", str(path)]) == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert [ln.split(": ")[0] for ln in lines] == [f"{path}:6:1", f"{path}:8:1"]
+    assert all("reads several actions at once" in ln for ln in lines)
+
+
+# ---------------------------------------------------------------------------------------------
+# several agents in one step (asprilo's style): a macro is one agent's sequence, alone in its
+# step, its intermediate states under the encoding's state constraints
+
+
+ROBOTS = str(DATA / "agents" / "robots.lp")
+SWAP = str(DATA / "agents" / "swap.lp")
+TWO_MOVES = "macro two(R,A,B,C,D) = move(R,A,B) ; move(R,C,D).\n"
+
+
+def test_a_bound_per_agent_is_not_one_action_per_step() -> None:
+    assert not load_domain(ROBOTS).one_action_per_step
+    assert load_domain(GRIPPER).one_action_per_step
+    assert load_domain(REIFIED).one_action_per_step
+    assert load_domain(HANOI).one_action_per_step
+
+
+def _robots_macro(tmp_path: Path) -> tuple[Path, str]:
+    spec = tmp_path / "two.macros"
+    spec.write_text(TWO_MOVES)
+    out = tmp_path / "two.lp"
+    text = compile_macros(ROBOTS, str(spec)).text()
+    out.write_text(text)
+    return out, text
+
+
+def test_a_macro_of_one_robot_takes_its_step_alone_and_checks(tmp_path: Path) -> None:
+    out, _ = _robots_macro(tmp_path)
+    result = plan(str(out), SWAP, timeout=60)  # its expansion is replayed by plan itself
+    base = plan(ROBOTS, SWAP, timeout=60)
+    assert result.solved and base.solved
+    macro_steps = {s.step for s in result.steps if s.expands_to is not None}
+    assert macro_steps and result.length < base.length  # the macro saves a step
+    for s in result.steps:
+        assert s.step not in macro_steps or s.expands_to is not None  # alone in its step
+    assert check(ROBOTS, str(out), [SWAP], depth=2).exit_status in (0, 4)
+
+
+def test_without_the_collisions_on_its_intermediate_state_the_macro_is_caught(
+    tmp_path: Path,
+) -> None:
+    """The composer writes the vertex collision for the state between the macro's two
+    moves; without it one robot passes through the other, which the checker finds."""
+    out, text = _robots_macro(tmp_path)
+    collision = [ln for ln in text.splitlines() if ln.startswith(":- two(") and " < " in ln]
+    assert len(collision) == 1 and "two__position_2" in collision[0]
+    out.write_text(text.replace(collision[0] + "\n", ""))
+    assert check(ROBOTS, str(out), [SWAP], depth=2).exit_status == 1
+
+
+def test_a_constraint_over_two_states_is_refused_for_a_macro(tmp_path: Path) -> None:
+    text = (
+        Path(ROBOTS)
+        .read_text()
+        .replace(
+            ":- position(R1,X,Y,T), position(R2,X,Y,T), R1 < R2.",
+            ":- position(R,X,Y,T), position(R,X,Y,T-1), lazy(R).",
+        )
+    )
+    enc = tmp_path / "lazy.lp"
+    enc.write_text(text)
+    spec = tmp_path / "two.macros"
+    spec.write_text(TWO_MOVES)
+    with pytest.raises(CompositionError, match="relates the states of two steps"):
+        compile_macros(str(enc), str(spec))
+
+
+# the macro language round trip with term arguments, and the map back of an expansion
+
+_NAMES = st.sampled_from(["a", "move", "on", "f", "go_2", "t1"])
+_VARS = st.sampled_from(["X", "Y", "Z1", "A"])
+_LEAVES = st.one_of(
+    _VARS.map(Var), st.integers(-5, 50).map(Num), _NAMES.map(Sym), st.just(Var("_"))
+)
+_TERMS = st.recursive(
+    _LEAVES,
+    lambda inner: st.builds(
+        lambda n, a: Fn(n, tuple(a)), _NAMES, st.lists(inner, min_size=1, max_size=3)
+    ),
+    max_leaves=6,
+)
+
+
+@settings(deadline=None, max_examples=60)  # the first example builds the lark parser
+@given(
+    name=_NAMES,
+    steps=st.lists(st.tuples(_NAMES, st.lists(_TERMS, max_size=3)), min_size=1, max_size=3),
+)
+def test_a_spec_with_term_arguments_reads_back_what_it_prints(
+    name: str, steps: list[tuple[str, list[Term]]]
+) -> None:
+    from macrogen.spec import parse_spec
+
+    params = sorted({v for _, args in steps for a in args for v in term_vars(a)})
+    head = f"{name}({','.join(params)})" if params else name
+    body = " ; ".join(f"{a}({','.join(map(str, args))})" if args else a for a, args in steps)
+    (m,) = parse_spec(f"macro {head} = {body}.")
+    assert [(s.action, list(s.args or [])) for s in m.steps] == [
+        (a, list(args)) if args else (a, []) for a, args in steps
+    ]
+    # the map back puts each value where its parameter is, inside terms too
+    values = [Num(i) for i in range(len(params))]
+    expansion = Expansion(name, tuple(params), tuple(Step(a, tuple(args)) for a, args in steps))
+    back = expansion.map_back(values)
+    binding = dict(zip(params, values, strict=True))
+    for s, (_, args) in zip(back, steps, strict=True):
+        assert not {v for t in s.args for v in term_vars(t)} - {"_"}
+        assert list(s.args) == [subst_term(a, binding) for a in args]

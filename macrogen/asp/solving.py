@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import clingo
 
 from macrogen.errors import EncodingSyntaxError, InputError, SourceLocation
+from macrogen.model import Fn, Num, Str, Sym, Term, UnOp
 
 __all__ = [
     "Deadline",
@@ -26,7 +27,9 @@ __all__ = [
     "clingo_error",
     "control",
     "ground",
+    "models",
     "solve",
+    "term_of",
 ]
 
 Part = tuple[str, list[clingo.Symbol]]
@@ -161,3 +164,45 @@ def solve(ctl: clingo.Control, deadline: Deadline, budget: float | None = None) 
     if result.unsatisfiable:
         return Outcome("unsat")
     return Outcome("timeout")
+
+
+def models(
+    ctl: clingo.Control, deadline: Deadline, *, shown: bool = True
+) -> list[list[clingo.Symbol]]:
+    """Every model's atoms (the shown ones, else all), in clingo's order; :class:`Expired`
+    when the deadline passes first."""
+    out: list[list[clingo.Symbol]] = []
+    t0 = time.monotonic()
+    try:
+        with ctl.solve(yield_=True, async_=True) as handle:
+            while True:
+                handle.resume()
+                left = deadline.left()
+                if (left is not None and left <= 0) or not (
+                    handle.wait(left) if left is not None else handle.wait()
+                ):
+                    handle.cancel()
+                    raise Expired
+                model = handle.model()
+                if model is None:
+                    return out
+                out.append(model.symbols(shown=True) if shown else model.symbols(atoms=True))
+    finally:
+        deadline.solve_s += time.monotonic() - t0
+
+
+def term_of(sym: clingo.Symbol) -> Term:
+    """A symbol of an answer set as a term of the model (``-a`` a unary minus)."""
+    if sym.type == clingo.SymbolType.Number:
+        return Num(sym.number)
+    if sym.type == clingo.SymbolType.String:
+        return Str(sym.string)
+    if sym.type == clingo.SymbolType.Function:
+        plain = clingo.Function(sym.name, sym.arguments) if sym.negative else sym
+        term = (
+            Fn(plain.name, tuple(term_of(a) for a in plain.arguments))
+            if plain.arguments
+            else Sym(plain.name)
+        )
+        return UnOp("-", term) if sym.negative else term
+    return Sym(str(sym))  # #inf, #sup: clingo's own spelling

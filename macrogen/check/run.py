@@ -147,6 +147,8 @@ def _refuse_nothing_compared(
             SourceLocation(macro_file),
         )
     macro_states = sum(s.transitions for s in summaries.values() if s.kind == "macro")
+    if any(r.status == "timeout" for r in results):
+        return  # the time ran out before a macro could be compared: TIME OUT, not an error
     if macro_states == 0 and not any(r.differences for r in results):
         raise InputError(
             "no macro transition could be compared on these instances (no state met applies "
@@ -189,4 +191,13 @@ def prepare(
     else:
         kept = [a for a in base.actions if macro.actions.get(a) == base.actions[a]]
         proof = prove(domain, macro_domain, maps, kept)
-    return Setup(base, macro, fluents, tuple(maps), tuple(domain.actions), options, proof)
+    return Setup(
+        base,
+        macro,
+        fluents,
+        tuple(maps),
+        tuple(domain.actions),
+        options,
+        proof,
+        parallel=not domain.one_action_per_step,
+    )

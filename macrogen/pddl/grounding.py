@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import clingo
 
 from macrogen.asp import PASSING_KINDS
+from macrogen.asp.solving import term_of
 from macrogen.errors import InputError, SourceLocation
 from macrogen.model import (
     NOT,
@@ -28,20 +29,16 @@ from macrogen.model import (
     BodyLit,
     Cmp,
     Domain,
-    Fn,
     Lit,
-    Num,
     Role,
     Rule,
-    Str,
-    Sym,
     Term,
     Var,
 )
 from macrogen.pddl.lifted import LiftedAction, Relation, is_simple
 from macrogen.plan.program import Program
 
-__all__ = ["Facts", "ground_facts", "term_of"]
+__all__ = ["Facts", "ground_facts"]
 
 P = "macrogen_x_"
 _FACT_ROLES = (Role.STATIC, Role.CONST, Role.INITIAL, Role.DEFINED)
@@ -56,16 +53,6 @@ class Facts:
     init: set[tuple[str, Tuple]] = field(default_factory=set)
     goals: list[tuple[str, Tuple, bool]] = field(default_factory=list)
     objects: set[Term] = field(default_factory=set)
-
-
-def term_of(sym: clingo.Symbol) -> Term:
-    if sym.type == clingo.SymbolType.Number:
-        return Num(sym.number)
-    if sym.type == clingo.SymbolType.String:
-        return Str(sym.string)
-    if not sym.arguments and not sym.negative:
-        return Sym(sym.name)
-    return Fn(("-" if sym.negative else "") + sym.name, tuple(map(term_of, sym.arguments)))
 
 
 class _Program:

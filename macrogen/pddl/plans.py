@@ -15,13 +15,13 @@ from collections.abc import Sequence
 
 import clingo
 
+from macrogen.asp.solving import term_of
 from macrogen.errors import InputError, PlanError, SourceLocation
 from macrogen.fileio import read_text
 from macrogen.model import Cmp, Domain, Num, Str, Sym, Term, Var
 from macrogen.pddl.export import Export
-from macrogen.pddl.grounding import term_of
 from macrogen.plan.program import Program
-from macrogen.plan.reading import value
+from macrogen.plan.reading import value, value_of
 from macrogen.plan.replay import replay, replay_expansion
 from macrogen.plan.result import PlanStep, Value
 
@@ -72,15 +72,25 @@ def _step(
         raise InputError(
             f"{name} takes {len(action.params)} objects, the step gives {len(words)}", where
         )
-    args: list[Value] = []
+    terms: list[Term] = []
     for w in words[: action.arity]:
         t = export.value_of(w)
         if t is None:
             raise InputError(f"'{w}' is no object of the exported problem", where)
-        args.append(value(_symbol(t)))
-    macro = program.macros.get(action.name)
-    expands = macro.expand(tuple(args)) if macro is not None else None
-    return PlanStep(k, action.name, tuple(args), expands)
+        terms.append(t)
+    args = tuple(value(_symbol(t)) for t in terms)
+    return PlanStep(k, action.name, args, _expansion(program, action.name, terms))
+
+
+def _expansion(
+    program: Program, name: str, terms: Sequence[Term]
+) -> tuple[tuple[str, tuple[Value, ...]], ...] | None:
+    """A macro step's simple steps, by the encoding's ``%@macro`` comments (None for a
+    simple action)."""
+    macro = program.macros.get(name)
+    if macro is None:
+        return None
+    return tuple((s.action, tuple(map(value_of, s.args))) for s in macro.map_back(terms))
 
 
 def _value_symbol(v: Value) -> clingo.Symbol:
@@ -157,6 +167,6 @@ def steps_of(raw: Sequence[dict[str, object]], program: Program) -> list[PlanSte
         args_raw = s.get("args", [])
         assert isinstance(args_raw, list)
         args = tuple(a if isinstance(a, int) else str(a) for a in args_raw)
-        macro = program.macros.get(name)
-        out.append(PlanStep(k, name, args, macro.expand(args) if macro is not None else None))
+        terms = [term_of(_value_symbol(a)) for a in args]
+        out.append(PlanStep(k, name, args, _expansion(program, name, terms)))
     return out
