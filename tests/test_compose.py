@@ -162,7 +162,8 @@ def test_a_macro_that_can_never_apply_is_refused(saes, spec: str, message: str) 
         ("macro m = n.\nmacro n = m.", "is cyclic"),
         ("macro release_links = take_links_to_move.", "has the name of an action"),
         ("macro m = a ; $b.", "test.macros:1:15: syntax error: unexpected character '$'"),
-        ("macro m = ( a", "test.macros:1:11: syntax error: unexpected '(', expected a name"),
+        ("macro m = a ; ;", "test.macros:1:15: syntax error: unexpected ';', expected '(' or a"),
+        ("macro m = ( a", "test.macros:1:13: syntax error: unexpected end of file, expected"),
     ],
 )
 def test_spec_errors_name_the_place(saes, spec: str, message: str) -> None:  # type: ignore[no-untyped-def]
