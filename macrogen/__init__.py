@@ -12,35 +12,32 @@ published formulas, emit the macro encoding, check it against its base, plan and
 
 The names of this page are imported on first use (PEP 562), so that ``import macrogen`` and
 ``macrogen plan`` load only what they use: planning does not load the checker, the composer
-or the macro language's grammar. The functions ``check``, ``emit`` and ``plan`` shadow the
-modules of the same names (``macrogen.plan`` is the function, whatever was imported before);
-the modules stay importable as ``from macrogen.plan import ...``. ``macrogen.compose`` is the
-package itself, callable as the function (``import macrogen.compose`` then
-``macrogen.compose.compose_all`` works too).
+or the macro language's grammar. ``macrogen.check``, ``compose``, ``emit`` and ``plan`` are
+the modules themselves, callable as their functions (``macrogen.plan(...)`` plans, and
+``import macrogen.plan.search`` or ``macrogen.plan.load_program`` work whatever was imported
+first): the facade shadows no module (:mod:`macrogen._callable`).
 """
 
 from __future__ import annotations
 
 import importlib
-import sys
-import types
 from typing import TYPE_CHECKING, Any
 
 from macrogen._version import __version__
 from macrogen.errors import MacrogenError
 
 if TYPE_CHECKING:  # what the names are, for type checkers; imported on first use otherwise
+    from macrogen import check as check
     from macrogen import compose as compose
-    from macrogen.check import check as check
+    from macrogen import emit as emit
+    from macrogen import plan as plan
     from macrogen.compose import Composition as Composition
-    from macrogen.emit import emit as emit
     from macrogen.model import ActionSchema as ActionSchema
     from macrogen.model import Domain as Domain
     from macrogen.model import MacroSchema as MacroSchema
     from macrogen.parse import load_domain as load_domain
     from macrogen.plan import Plan as Plan
     from macrogen.plan import PlanStep as PlanStep
-    from macrogen.plan import plan as plan
     from macrogen.spec import MacroSpec as MacroSpec
     from macrogen.spec import parse_spec as parse_spec
     from macrogen.spec import read_spec as read_spec
@@ -73,17 +70,12 @@ _LAZY = {
     "MacroSpec": "macrogen.spec",
     "Plan": "macrogen.plan",
     "PlanStep": "macrogen.plan",
-    "check": "macrogen.check",
-    "emit": "macrogen.emit",
     "load_domain": "macrogen.parse",
     "parse_spec": "macrogen.spec",
-    "plan": "macrogen.plan",
     "read_spec": "macrogen.spec",
 }
-# the functions named like a module of the package: importing the module must not rebind them
-_SHADOWING = frozenset({"check", "emit", "plan"})
-# the modules that are also the facade's functions (callable packages), imported on first use
-_PACKAGES = frozenset({"compose"})
+# the modules that are also the facade's functions (callable modules), imported on first use
+_PACKAGES = frozenset({"check", "compose", "emit", "plan"})
 
 
 def __getattr__(name: str) -> Any:
@@ -101,16 +93,3 @@ def __getattr__(name: str) -> Any:
 
 def __dir__() -> list[str]:
     return sorted(set(globals()) | set(__all__))
-
-
-class _Facade(types.ModuleType):
-    """The package module, keeping its functions when a module of the same name is imported
-    (the import system binds a submodule as an attribute of its package)."""
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        if name in _SHADOWING and isinstance(value, types.ModuleType):
-            return  # the function stays (resolved by __getattr__ when first asked for)
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Facade

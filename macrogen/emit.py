@@ -19,6 +19,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import partial
 
+from macrogen._callable import make_callable
 from macrogen._version import __version__
 from macrogen.asp import SourceStatement, parse_sources
 from macrogen.compose import Composition
@@ -560,3 +561,6 @@ def _origin(rule: Rule) -> SourceStatement:
 def _renamed_param(t: Term, param: str) -> Term:
     """``t`` with the incremental parameter ``t`` named as the user's parts name it."""
     return map_terms(t, lambda x: Sym(param) if x == Sym(PARAM) else None)
+
+
+make_callable(__name__, emit)  # macrogen.emit(...) is emit(...) (macrogen/_callable.py)

@@ -97,11 +97,10 @@ def test_the_facade_names_resolve_and_the_functions_stay() -> None:
 
     for name in macrogen.__all__:
         assert getattr(macrogen, name) is not None
-    assert macrogen.plan.__module__ == "macrogen.plan" and callable(macrogen.plan)
-    assert macrogen.check.__name__ == "check" and callable(macrogen.check)
-    assert macrogen.emit.__name__ == "emit"
-    # compose is the package itself, callable as the facade's function
-    assert macrogen.compose is sys.modules["macrogen.compose"] and callable(macrogen.compose)
+    # each is the module itself, callable as the facade's function
+    for name in ("check", "compose", "emit", "plan"):
+        module = getattr(macrogen, name)
+        assert module is sys.modules[f"macrogen.{name}"] and callable(module), name
     assert set(macrogen.__all__) <= set(dir(macrogen))
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         macrogen.nope  # noqa: B018
@@ -120,6 +119,39 @@ def test_import_macrogen_compose_then_its_names_resolve() -> None:
             [sys.executable, "-c", probe], capture_output=True, text=True, check=True, cwd=ROOT
         ).stdout.split()
         assert out == ["True", "macrogen.compose.macro", "macrogen.compose.bindings"], first
+
+
+def test_the_plan_and_check_modules_are_not_shadowed_and_still_call() -> None:
+    # a fresh interpreter each: `import macrogen.plan.search` used to find the function
+    probes = [
+        "import macrogen.plan.search\nimport macrogen\n"
+        "print(macrogen.plan.load_program.__module__, macrogen.plan.search.__name__)",
+        "import macrogen\nmacrogen.plan\nimport macrogen.plan.engines\n"
+        "print(macrogen.plan.plan.__module__, macrogen.plan.engines.__name__)",
+        "import macrogen.check.proof, macrogen.emit\nimport macrogen\n"
+        "print(macrogen.check.proof.__name__, macrogen.emit.emit.__module__)",
+    ]
+    outs = [
+        subprocess.run(
+            [sys.executable, "-c", p], capture_output=True, text=True, check=True, cwd=ROOT
+        ).stdout.split()
+        for p in probes
+    ]
+    assert outs == [
+        ["macrogen.plan.program", "macrogen.plan.search"],
+        ["macrogen.plan", "macrogen.plan.engines"],
+        ["macrogen.check.proof", "macrogen.emit"],
+    ]
+
+
+def test_the_callable_modules_do_what_their_functions_do(tmp_path: Path) -> None:
+    import macrogen
+
+    domain = macrogen.load_domain(str(ROOT / "encodings" / "base" / "saes.lp"))
+    comps = macrogen.compose(domain, str(ROOT / "encodings" / "macros" / "paper.macros"))
+    from macrogen.emit import emit
+
+    assert macrogen.emit(domain, comps) == emit(domain, comps)
 
 
 def test_calling_the_compose_package_is_compose_all_over_the_spec(tmp_path: Path) -> None:

@@ -60,6 +60,7 @@ each macro stands for), :mod:`~macrogen.check.proof` with :mod:`~macrogen.check.
 :mod:`~macrogen.check.report` (the results) and :mod:`~macrogen.check.run` (the entry point).
 """
 
+from macrogen._callable import make_callable
 from macrogen.check.inputs import instance_paths
 from macrogen.check.macromaps import MacroMap
 from macrogen.check.proof import ProofReport, ProofStatus
@@ -92,3 +93,6 @@ __all__ = [
     "check",
     "instance_paths",
 ]
+
+
+make_callable(__name__, check)  # macrogen.check(...) is check(...) (macrogen/_callable.py)

@@ -25,6 +25,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from macrogen._callable import make_callable
 from macrogen.asp.solving import Deadline, Expired, clingo_error
 from macrogen.errors import InputError
 from macrogen.memory import peak_rss_kib
@@ -284,3 +285,6 @@ def _lower_bound(program: Program, provider: LowerBound | None) -> int | None:
         if lb is not None:
             return lb
     return None
+
+
+make_callable(__name__, plan)  # macrogen.plan(...) is plan(...) (macrogen/_callable.py)
