@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 
+from macrogen.commands.plan import step_lines
 from macrogen.errors import InputError
 from macrogen.fileio import Named, refuse_duplicates
 from macrogen.parse import dialect_names
@@ -78,11 +79,4 @@ def render_fd(result: Plan) -> str:
         return f"time out before a plan was found: {timing}\n"
     kind = "optimal plan" if result.optimal else "plan"
     lines = [f"{kind} of {result.length} steps: {timing}, replayed on the encoding"]
-    width = len(str(max((st.step for st in result.steps), default=0)))
-    for st in result.steps:
-        line = f"  {st.step:>{width}}  {st}"
-        if st.expands_to is not None:
-            inner = " ; ".join(f"{a}({','.join(str(x) for x in xs)})" for a, xs in st.expands_to)
-            line += f"  =  {inner}"
-        lines.append(line)
-    return "\n".join(lines) + "\n"
+    return "\n".join([*lines, *step_lines(result)]) + "\n"

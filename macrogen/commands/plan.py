@@ -374,6 +374,13 @@ def render(result: Plan) -> str:
     if result.gap is not None:
         lines[0] += f", gap {100 * result.gap:.1f}%"
     lines[0] += f", start {s['start_horizon']}"
+    lines.extend(step_lines(result))
+    return head + "\n".join(lines) + "\n"
+
+
+def step_lines(result: Plan) -> list[str]:
+    """A plan's steps, a line each, a macro step with the simple actions it stands for."""
+    lines = []
     width = len(str(max((st.step for st in result.steps), default=0)))
     for st in result.steps:
         line = f"  {st.step:>{width}}  {st}"
@@ -381,7 +388,7 @@ def render(result: Plan) -> str:
             inner = " ; ".join(f"{a}({','.join(str(x) for x in xs)})" for a, xs in st.expands_to)
             line += f"  =  {inner}"
         lines.append(line)
-    return head + "\n".join(lines) + "\n"
+    return lines
 
 
 def _knowledge_line(k: dict[str, object]) -> str:
