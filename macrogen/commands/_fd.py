@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from macrogen.commands.plan import step_lines
+from macrogen.commands.plan import print_memout, step_lines
 from macrogen.errors import InputError
 from macrogen.fileio import Named, refuse_duplicates
 from macrogen.parse import dialect_names
@@ -28,7 +28,7 @@ _CLINGO_ONLY: dict[str, tuple[str, object]] = {
 
 
 def run_fd_backend(args: argparse.Namespace) -> int:
-    from macrogen.commands.plan import EXIT_MEMOUT, Memout
+    from macrogen.commands.plan import Memout
     from macrogen.pddl.backend import plan_fd
     from macrogen.pddl.fd import DEFAULT_OPTIMAL, DEFAULT_SATISFICING, config
 
@@ -53,12 +53,7 @@ def run_fd_backend(args: argparse.Namespace) -> int:
     )
     if not isinstance(result, Plan):
         memout = Memout("Fast Downward ran out of memory", result.seconds, None)
-        if args.json:
-            json.dump(memout.to_json(), sys.stdout)
-            sys.stdout.write("\n")
-        else:
-            sys.stdout.write(f"{memout.message}: {memout.seconds:.2f} s\n")
-        return EXIT_MEMOUT
+        return print_memout(memout, args.json)
     if args.json:
         json.dump(result.to_json(), sys.stdout)
         sys.stdout.write("\n")

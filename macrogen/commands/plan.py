@@ -314,12 +314,7 @@ def run(args: argparse.Namespace) -> int:
         knowledge=knowledge,
     )
     if isinstance(result, Memout):
-        if args.json:
-            json.dump(result.to_json(), sys.stdout)
-            sys.stdout.write("\n")
-        else:
-            sys.stdout.write(f"{result.message}: {result.seconds:.2f} s\n")
-        return EXIT_MEMOUT
+        return print_memout(result, args.json)
     if args.show and result.solved:
         _show(result, *known[0], args.show)
     elif args.show:
@@ -376,6 +371,16 @@ def render(result: Plan) -> str:
     lines[0] += f", start {s['start_horizon']}"
     lines.extend(step_lines(result))
     return head + "\n".join(lines) + "\n"
+
+
+def print_memout(memout: Memout, as_json: bool) -> int:
+    """Say that planning ran out of memory, as text or JSON; the exit status for it."""
+    if as_json:
+        json.dump(memout.to_json(), sys.stdout)
+        sys.stdout.write("\n")
+    else:
+        sys.stdout.write(f"{memout.message}: {memout.seconds:.2f} s\n")
+    return EXIT_MEMOUT
 
 
 def step_lines(result: Plan) -> list[str]:
