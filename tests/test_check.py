@@ -306,8 +306,9 @@ EQUIVALENT_MUTANTS = {
 
 @pytest.mark.slow
 def test_mutant_sweep_kills_every_mutant_that_is_not_equivalent() -> None:
-    # one instance kills every mutant that two did (the suite's time on 2 cores: half of it)
-    result = sweep(SAES, MAES, SMALL[:1], jobs=2, depth=2, perturb=200, plan_level=False)
+    # one instance kills every mutant that two did (the suite's time on 2 cores: half of it),
+    # and 50 perturbed states every mutant that 200 did (measured: the same 72 results)
+    result = sweep(SAES, MAES, SMALL[:1], jobs=2, depth=2, perturb=50, plan_level=False)
     assert result.original.status == "equivalent"
     assert result.original.verdict is Verdict.PROVED
     # equivalent on every state (docs/checking.md): the macro's preconditions already make

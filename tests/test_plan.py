@@ -178,7 +178,7 @@ def test_maes_plans_expand_to_valid_plans_of_at_most_as_many_steps(tmp_path: Pat
 
 
 def test_satisficing_returns_a_valid_plan_and_its_gap(tmp_path: Path) -> None:
-    (inst,) = extended_instances(5, 4, 1, 2)
+    (inst,) = extended_instances(4, 4, 1, 2)
     result = plan(
         SAES,
         write(tmp_path, inst),

@@ -132,7 +132,7 @@ def test_a_plan_still_grounding_at_its_time_limit_is_killed(tmp_path: Path) -> N
 
 
 def test_plan_memory_limit_is_a_memout(tmp_path: Path) -> None:
-    (big,) = instances(tmp_path, 3000, 4, 1)
+    (big,) = instances(tmp_path, 300, 36, 1)  # many angles: memory grows fast
     plan = Spawned(
         tmp_path,
         "plan",
@@ -142,7 +142,7 @@ def test_plan_memory_limit_is_a_memout(tmp_path: Path) -> None:
         "--timeout",
         "120",
         "--memory-limit",
-        "300",
+        "150",
         "--json",
     )
     code, out, err = plan.finish()

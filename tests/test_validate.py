@@ -274,7 +274,8 @@ def test_validate_replays_clingos_printed_answers(
     status, out, _ = run(["validate", "--plan", str(facts), str(path)], capsys)
     assert status == 1 and f"{facts}:{len(lines)}:1: step 1: " in out
     unsat = tmp_path / "unsat.txt"
-    unsat.write_text(clingo_output(SAES, path, opt - 1))
+    assert opt > 2  # one step reaches no goal: clingo says UNSATISFIABLE at once
+    unsat.write_text(clingo_output(SAES, path, 1))
     status, _, err = run(["validate", "--plan", str(unsat), str(path)], capsys)
     assert status == 2 and "holds no answer" in err
 
