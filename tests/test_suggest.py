@@ -26,12 +26,15 @@ from macrogen.suggest import (
     Suggestions,
     action_symmetries,
     argument_types,
+    evaluate,
     read_plans,
     render_spec,
     solve_plans,
     static_matches,
     suggest,
 )
+from macrogen.suggest.candidates import Candidate, temp_spec
+from macrogen.suggest.iterated import iterated_text, run_spans
 
 ROOT = Path(__file__).resolve().parent.parent
 SAES = str(ROOT / "encodings/base/saes.lp")
@@ -486,3 +489,93 @@ def test_bad_values_in_the_api(saes, saes_plans) -> None:
         suggest(saes, saes_plans, rank="best")
     with pytest.raises(InputError, match="--top must be at least 1"):
         suggest(saes, saes_plans, top=0)
+
+
+# ---------------------------------------------------------------------------------------------
+# iterated macros: runs of one action (suggest --iterated)
+
+LINE = DATA / "line"
+
+
+@pytest.fixture(scope="module")
+def line_plans() -> list[PlanTrace]:
+    plans, notes = solve_plans(
+        [str(LINE / "line.lp")], [LINE / f"{n}.lp" for n in "abc"], timeout=60
+    )
+    assert not notes and len(plans) == 3
+    return plans
+
+
+def _deliveries(plans: list[PlanTrace], drives: int) -> int:
+    """load ; drive x ``drives`` ; unload of one package along one way, counted by hand."""
+    n = 0
+    for p in plans:
+        steps = p.steps
+        for i, (a, args) in enumerate(steps):
+            window = steps[i : i + drives + 2]
+            if a != "load" or len(window) < drives + 2:
+                continue
+            cells = [args[1]] + [s[1][1] for s in window[1:-1]]
+            chained = all(s[0] == "drive" for s in window[1:-1]) and all(
+                s[1][0] == c for s, c in zip(window[1:-1], cells, strict=False)
+            )
+            last = window[-1]
+            if chained and last[0] == "unload" and last[1] == (args[0], cells[-1]):
+                n += 1
+    return n
+
+
+def test_iterated_suggests_a_whole_delivery(line_plans: list[PlanTrace]) -> None:
+    domain = load_domain([str(LINE / "line.lp")])
+    result = suggest(domain, line_plans, iterated=True, top=None)
+    best = result.suggestions[0]
+    assert best.spec == "macro load_drive_x3_unload = load ; drive^3 ; unload."
+    assert best.steps == ("load", "drive", "drive", "drive", "unload")
+    assert best.occurrences == _deliveries(line_plans, 3) == 5
+    # the power form is the macro that was counted: scored on its own, the same occurrences
+    for s in result.suggestions:
+        if "^" in s.spec:
+            (spec,) = parse_spec(s.spec)
+            again = evaluate(domain, line_plans, [spec]).suggestions
+            assert [x.occurrences for x in again] == [s.occurrences], s.spec
+    assert "of up to 3 runs of one action each" in render_spec(result)
+
+
+def test_without_iterated_no_power_and_no_long_window(line_plans: list[PlanTrace]) -> None:
+    domain = load_domain([str(LINE / "line.lp")])
+    result = suggest(domain, line_plans, top=None)
+    assert all("^" not in s.spec and len(s.steps) <= 3 for s in result.suggestions)
+    # a run within K steps is written out with its arguments without --iterated
+    assert any(s.steps == ("drive", "drive", "drive") for s in result.suggestions)
+
+
+@pytest.mark.parametrize(
+    ("text", "power"),
+    [
+        ("macro m(C1,C2,C3) = drive(C1,C2) ; drive(C2,C3).", "macro n = drive^2."),
+        # there and back: drive^2 infers a drive on from where the first ended, another macro
+        ("macro m(C1,C2) = drive(C1,C2) ; drive(C2,C1).", None),
+        ("macro m(C1,C2,C3,C4) = drive(C1,C2) ; drive(C3,C4).", None),
+        ("macro m(P,C,C2) = load(P,C) ; drive(C,C2).", None),  # no run
+    ],
+)
+def test_power_form_only_for_the_same_macro(text: str, power: str | None) -> None:
+    domain = load_domain([str(LINE / "line.lp")])
+    spec = temp_spec(text)
+    comp = compose(domain, spec)
+    c = Candidate(tuple(s.action for s in comp.macro.steps), spec, text, comp=comp)
+    assert iterated_text(domain, c, "n") == power
+
+
+def test_iterated_needs_plans(capsys) -> None:
+    code, _, err = cli(capsys, SAES, "--iterated")
+    assert code == 2 and "--iterated mines the runs of plans" in err
+    code, _, err = cli(capsys, SAES, "--plans", str(PLANS), "--iterated", "--evaluate", PAPER)
+    assert code == 2 and "--iterated suggests macros" in err
+
+
+def test_run_spans() -> None:
+    actions = ["m", "t", "c", "c", "c", "r", "m"]
+    # spans of whole runs: 1..2 runs and longer than 2 steps
+    assert sorted(run_spans(actions, 2)) == [(1, 4), (2, 3), (2, 4)]
+    assert list(run_spans(["a"] * 20, 3)) == []  # longer than MAX_STEPS

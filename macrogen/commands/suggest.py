@@ -99,6 +99,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="longest macro, in steps (default 3; at least 2)",
     )
     p.add_argument(
+        "--iterated",
+        action="store_true",
+        help="also mine spans of up to K runs of one action each (a run: the action in "
+        "consecutive steps), however long, and write a suggestion's runs as powers "
+        "(changeAngle^3) when that form composes to the same macro",
+    )
+    p.add_argument(
         "--max-arity",
         type=integer(0, 10_000),
         default=None,
@@ -214,6 +221,10 @@ def _refuse_misread_instances(encodings: list[str], files: list[str]) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.evaluate is not None and not (args.plans or args.instances):
         raise InputError("--evaluate scores macros on plans: give --plans or --instances")
+    if args.iterated and not (args.plans or args.instances):
+        raise InputError("--iterated mines the runs of plans: give --plans or --instances")
+    if args.iterated and args.evaluate is not None:
+        raise InputError("--iterated suggests macros; --evaluate scores a given spec: use one")
     _refuse_aliases(args)
     refuse_wrapped_integers([args.encoding, *args.add])
     if args.instances:
@@ -269,6 +280,7 @@ def run(args: argparse.Namespace) -> int:
             top=args.top,
             ground_on=ground_on,
             rank=args.rank,
+            iterated=args.iterated,
         )
     for note in notes:
         print(f"macrogen suggest: {note}", file=sys.stderr)

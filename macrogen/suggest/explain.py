@@ -63,13 +63,16 @@ def to_suggestion(
     steps_total: int,
     base: int | None,
     plans: Sequence[PlanTrace] | None,
+    spec: str | None = None,
 ) -> Suggestion:
+    """``c`` as a suggestion named ``name``; its spec is ``spec`` when given (the power form
+    of an iterated macro), else the candidate's text."""
     assert c.comp is not None
     from_plans = plans is not None
     return Suggestion(
         name=name,
         steps=c.actions,
-        spec=c.text.replace(c.spec.name, name, 1),
+        spec=spec if spec is not None else c.text.replace(c.spec.name, name, 1),
         score=c.score,
         why=_why(c, steps_total, base, plans),
         arity=c.arity,

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from macrogen.model import Domain
 from macrogen.suggest.arguments import action_symmetries, argument_types
 from macrogen.suggest.candidates import TEMP, Candidate, temp_spec
+from macrogen.suggest.iterated import run_spans
 from macrogen.suggest.results import PlanTrace, SimpleStep, Value
 from macrogen.walk import dedup
 
@@ -133,20 +134,24 @@ def _pattern_spec(name: str, pattern: Pattern, names: list[str]) -> str:
 
 
 def windows(
-    domain: Domain, plans: Sequence[PlanTrace], max_length: int
+    domain: Domain, plans: Sequence[PlanTrace], max_length: int, iterated: bool = False
 ) -> dict[tuple[str, ...], list[Window]]:
-    """Every window of 2..max_length steps of the plans, by its actions, in plan order."""
+    """Every window of 2..max_length steps of the plans, by its actions, in plan order; with
+    ``iterated``, also every span of 1..max_length whole runs of one action that is longer
+    (:func:`~macrogen.suggest.iterated.run_spans`)."""
     types = argument_types(domain)
     groups = {a.name: action_symmetries(a, types) for a in domain.actions}
     out: dict[tuple[str, ...], list[Window]] = defaultdict(list)
     for pi, p in enumerate(plans):
-        for k in range(2, max_length + 1):
-            for i in range(len(p.steps) - k + 1):
-                steps = p.steps[i : i + k]
-                actions = tuple(a for a, _ in steps)
-                orientations = _orientations(steps, groups)
-                pattern = _canonical(actions, orientations, types)
-                out[actions].append(Window(pi, i, orientations, pattern))
+        spans = [(i, k) for k in range(2, max_length + 1) for i in range(len(p.steps) - k + 1)]
+        if iterated:
+            spans += run_spans([a for a, _ in p.steps], max_length)
+        for i, k in spans:
+            steps = p.steps[i : i + k]
+            actions = tuple(a for a, _ in steps)
+            orientations = _orientations(steps, groups)
+            pattern = _canonical(actions, orientations, types)
+            out[actions].append(Window(pi, i, orientations, pattern))
     return out
 
 

@@ -16,14 +16,15 @@ from macrogen.compose import compose
 from macrogen.errors import InputError
 from macrogen.model import Domain, Var
 from macrogen.spec import MacroSpec
-from macrogen.suggest.candidates import Candidate
+from macrogen.suggest.candidates import TEMP, Candidate
 from macrogen.suggest.composing import composed
 from macrogen.suggest.explain import to_suggestion, unique_name
 from macrogen.suggest.ground import ground_sizes
+from macrogen.suggest.iterated import iterated_name, iterated_text
 from macrogen.suggest.occurrences import frequent
 from macrogen.suggest.patterns import Pattern, plan_candidates, windows
 from macrogen.suggest.ranking import order, rewritten, score, together, undominated
-from macrogen.suggest.results import Dropped, PlanTrace, Suggestions
+from macrogen.suggest.results import Dropped, PlanTrace, Suggestion, Suggestions
 from macrogen.suggest.structure import linked, structure_candidates
 
 __all__ = ["RANKINGS", "evaluate", "suggest"]
@@ -41,6 +42,7 @@ def suggest(
     top: int | None = 10,
     ground_on: str | Path | None = None,
     rank: str = "alone",
+    iterated: bool = False,
 ) -> Suggestions:
     """Suggest macros for ``domain``: from ``plans`` when given, else from its structure.
 
@@ -59,20 +61,23 @@ def suggest(
     Either way a candidate with more than ``max_arity`` parameters, refused by the composer,
     or dominated (same steps, no more occurrences or links, no smaller ground size or arity
     than another) is dropped, with the reason in :attr:`Suggestions.dropped`.
+
+    With ``iterated`` (from plans), the plans' spans of up to ``max_length`` runs of one
+    action each are candidates too, however many steps they have (a whole session with its
+    rotations), and a suggestion with a run is written with powers (``changeAngle^3``) when
+    that form composes to the same macro (:mod:`macrogen.suggest.iterated`).
     """
     _check_options(plans, max_length, max_arity, min_count, top, rank)
     dropped: list[Dropped] = []
-    candidates, n_candidates = _candidates(domain, plans, max_length, max_arity, min_count, dropped)
+    candidates, n_candidates = _candidates(
+        domain, plans, max_length, max_arity, min_count, dropped, iterated
+    )
     base_ground = ground_sizes(domain, candidates, ground_on)
     if ground_on is not None and plans is None:
         candidates = _applicable(candidates, ground_on, dropped)
     steps_total = sum(len(p.steps) for p in plans) if plans is not None else 0
     chosen = _ranked(candidates, plans, rank, top, steps_total, base_ground, dropped)
-    taken: set[str] = {a.name for a in domain.actions}
-    out = [
-        to_suggestion(c, unique_name("_".join(c.actions), taken), steps_total, base_ground, plans)
-        for c in chosen
-    ]
+    out = _named(domain, chosen, steps_total, base_ground, plans, iterated and plans is not None)
     return Suggestions(
         mode="structure" if plans is None else "plans",
         encoding=", ".join(domain.files),
@@ -86,7 +91,29 @@ def suggest(
         candidates=n_candidates,
         rank=rank if plans is not None else "alone",
         rewritten=rewritten(plans, chosen) if plans is not None else None,
+        iterated=iterated and plans is not None,
     )
+
+
+def _named(
+    domain: Domain,
+    chosen: Sequence[Candidate],
+    steps_total: int,
+    base_ground: int | None,
+    plans: Sequence[PlanTrace] | None,
+    iterated: bool,
+) -> list[Suggestion]:
+    """The suggestions with their final names (by their steps; with ``iterated``, a macro with
+    a run is named and written by its runs when the power form is the same macro)."""
+    taken: set[str] = {a.name for a in domain.actions}
+    out: list[Suggestion] = []
+    for c in chosen:
+        text = iterated_text(domain, c, TEMP) if iterated else None
+        base = iterated_name(c.actions) if text is not None else "_".join(c.actions)
+        name = unique_name(base, taken)
+        spec = None if text is None else text.replace(TEMP, name, 1)
+        out.append(to_suggestion(c, name, steps_total, base_ground, plans, spec))
+    return out
 
 
 def _candidates(
@@ -96,6 +123,7 @@ def _candidates(
     max_arity: int | None,
     min_count: int,
     dropped: list[Dropped],
+    iterated: bool = False,
 ) -> tuple[list[Candidate], int]:
     """The candidates that compose (from plans: that occur often enough), and how many there
     were before any was dropped."""
@@ -104,7 +132,7 @@ def _candidates(
         n_candidates = len(candidates)
         candidates = composed(domain, candidates, max_arity, dropped)
         return linked(domain, candidates, dropped), n_candidates
-    ws = windows(domain, plans, max_length)
+    ws = windows(domain, plans, max_length, iterated)
     candidates = plan_candidates(domain, ws)
     n_candidates = len(candidates)
     candidates = frequent(candidates, ws, min_count, [], dropped)

@@ -30,10 +30,12 @@ def _source(result: Suggestions) -> list[str]:
     """Where the candidates came from and how they are scored."""
     if result.mode in ("plans", "evaluate"):
         what = "on top of the suggestions above" if result.rank == "together" else "alone"
+        spans = f"windows of 2 to {result.max_length} steps"
+        if result.iterated:
+            spans += f" and of up to {result.max_length} runs of one action each"
         return [
             f"% from {result.plans} plan{'s' if result.plans != 1 else ''} ({result.steps} "
-            f"steps): windows of 2 to {result.max_length} steps, counted with their argument "
-            "sharing",
+            f"steps): {spans}, counted with their argument sharing",
             f"% score = 100 * steps saved ({what}) / all steps / log2(2 + ground / simple ground)",
         ]
     return [

@@ -99,3 +99,5 @@ class Suggestions:
     rank: str = "alone"
     # the steps of the plans rewritten with the suggestions (all of them at once)
     rewritten: int | None = None
+    # spans of up to max_length runs of one action were mined too (suggest --iterated)
+    iterated: bool = False
