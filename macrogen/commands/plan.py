@@ -102,6 +102,14 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         action="store_true",
         help="return the first plan of a growing horizon schedule, not the shortest",
     )
+    p.add_argument(
+        "--stages",
+        type=integer(1, 10_000),
+        default=None,
+        metavar="K",
+        help="satisficing: plan the goal K entries at a time, each stage from the state the "
+        "ones before reached (needs a domain plugin; the whole plan is replayed)",
+    )
     p.add_argument("--threads", type=integer(1, 1024), default=1, metavar="K")
     p.add_argument(
         "--config",
@@ -192,9 +200,29 @@ def _plan_checked(encoding_files: list[str], instances: list[str], options: dict
     _refuse_unloadable([*encoding_files, *instances])
     if program.tm.horizon is not None:
         huge_horizon(program.parsed, [program.tm.horizon])
+    stages = options.pop("stages", None)
+    if stages is not None:
+        return _plan_in_stages(encoding_files, instances, stages, options)
     # the knowledge files are chosen from the encoding: let plan() read it with them
     reuse = None if options.get("knowledge") else program
     return plan(encoding_files, instances, program=reuse, **options)
+
+
+def _plan_in_stages(
+    encoding_files: list[str], instances: list[str], stages: int, options: dict[str, Any]
+) -> Plan:
+    from macrogen.plan.stages import plan_in_stages
+
+    if len(instances) != 1:
+        raise InputError("--stages plans one instance file (its goal is split into stages)")
+    plugin = find_plugin(instances[0])
+    if plugin is None:
+        raise InputError(
+            "--stages: no domain plugin knows the instance, so none can write the states "
+            "that the stages reach",
+            SourceLocation(instances[0]),
+        )
+    return plan_in_stages(encoding_files, instances[0], plugin, stages, **options)
 
 
 @dataclass(frozen=True)
@@ -272,6 +300,8 @@ def _checked(instances: list[str]) -> list[tuple[str, DomainPlugin]]:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.backend == "fd" and args.stages is not None:
+        raise InputError("--stages plans with clingo: leave out --backend fd")
     if args.backend == "fd":
         from macrogen.commands._fd import run_fd_backend
 
@@ -312,6 +342,7 @@ def run(args: argparse.Namespace) -> int:
         dialects=dialect_names(args.dialect),
         lower_bound=lower_bound if known else None,
         knowledge=knowledge,
+        **({} if args.stages is None else {"stages": args.stages}),
     )
     if isinstance(result, Memout):
         return print_memout(result, args.json)
@@ -343,7 +374,12 @@ def _seconds(value: object) -> str:
 
 def render(result: Plan) -> str:
     s = result.stats
-    if s.get("killed"):
+    if s.get("stages") is not None:
+        lengths = ", ".join(
+            "?" if st["length"] is None else str(st["length"]) for st in s["stages"]
+        )
+        timing = f"{s['total_s']:.2f} s, in {len(s['stages'])} stages (steps {lengths})"
+    elif s.get("killed"):
         timing = (
             f"{s['total_s']:.2f} s (killed at the time limit while grounding or solving), "
             f"{s['mode']}"

@@ -17,7 +17,9 @@ A plugin (the :class:`DomainPlugin` protocol) offers, for instance files of its 
 - ``replay(path, plan_path)``: a plan file replayed in the domain's simulator (a
   :class:`PlanCheck`);
 - ``draw(path, plan_path, out)``: a picture of the instance, or one frame per plan step;
-- ``execute(...)``: plan, act in a simulated world with faults, observe, re-plan.
+- ``execute(...)``: plan, act in a simulated world with faults, observe, re-plan;
+- ``goal_count(path)`` and ``stage(path, steps, goals)``: the instance of the state a plan
+  reaches with part of the goal, for planning in stages (:mod:`macrogen.plan.stages`).
 
 The one plugin so far is the articulated object (:mod:`macrogen.domains.articulated`).
 Plugins are imported only when an instance file is looked at:
@@ -161,6 +163,10 @@ class DomainPlugin(Protocol):
         seed: int,
         plan_options: dict[str, Any],
     ) -> Any: ...
+
+    def goal_count(self, path: str) -> int: ...
+
+    def stage(self, path: str, steps: Sequence[tuple[str, tuple[Any, ...]]], goals: int) -> str: ...
 
 
 def plugins() -> list[DomainPlugin]:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Collection, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, cast
 
@@ -26,10 +27,11 @@ from macrogen.domains.articulated.replay import replay_file
 from macrogen.domains.articulated.states import (
     EXTENDED_ACTIONS,
     SIMPLE_ACTIONS,
+    IllegalAction,
     goal_reached,
     initial_state,
 )
-from macrogen.errors import InputError, SourceLocation
+from macrogen.errors import InputError, PlanError, SourceLocation
 from macrogen.fileio import read_text
 
 __all__ = ["PLUGIN", "ArticulatedPlugin", "check_instance", "describe", "lower_bound"]
@@ -173,6 +175,32 @@ class ArticulatedPlugin:
         return execute_files(
             list(encoding), self.read(path), faults=faults, seed=seed, plan_options=plan_options
         )
+
+    def goal_count(self, path: str) -> int:
+        """The links with a goal angle: a stage of goal serialisation adds some of them."""
+        return len(self.read(path).goal_links)
+
+    def stage(self, path: str, steps: Sequence[tuple[str, tuple[Any, ...]]], goals: int) -> str:
+        """The state that ``steps`` reach (the simulator's; an inapplicable step is an
+        error) with the goal angles of the first ``goals`` goal links, from the base out."""
+        from macrogen.domains.articulated.execution import state_instance
+        from macrogen.domains.articulated.io import write_instance
+        from macrogen.domains.articulated.simulator import apply
+
+        inst = self.read(path)
+        state = initial_state(inst)
+        for i, (action, args) in enumerate(steps):
+            try:
+                state = apply(inst, state, action, args)
+            except IllegalAction as err:
+                shown = f"{action}({','.join(map(str, args))})"
+                raise PlanError(
+                    f"step {i} of the plan so far, {shown}, does not apply in the articulated "
+                    f"simulator ({err.reason}): the encoding is not the domain's model"
+                ) from None
+        kept = set(inst.goal_links[:goals])
+        goal = tuple(a if link in kept else None for link, a in enumerate(inst.goal, start=1))
+        return write_instance(replace(state_instance(inst, state), goal=goal))
 
 
 PLUGIN: DomainPlugin = ArticulatedPlugin()  # mypy checks that it is one

@@ -1,0 +1,151 @@
+"""Planning in stages (goal serialisation): a satisficing planner that grounds small horizons.
+
+The horizon of a plan is what grounding pays for: at the study's larger sizes the optimal
+planner spends its time grounding 40 to 70 steps. Planning the goal a few entries at a time,
+each stage from the state the plans before it reached, grounds only the horizon of one stage.
+Each stage is planned as :func:`macrogen.plan.plan` plans (optimal for its part of the goal by
+default), so a stage never undoes a goal entry of the stages before it for nothing; the whole
+plan need not be optimal, and is reported with its gap to the lower bound (``optimal`` only
+when its length is that bound).
+
+In: the encoding, one instance, a :class:`Stager` (a domain plugin that can write the state a
+plan reaches as an instance with part of the goal) and how many goal entries a stage adds.
+Out: a :class:`~macrogen.plan.result.Plan` whose steps are the stages' plans one after
+another, **replayed on the encoding with the original instance** before it is returned (a plan
+that does not replay is a :class:`~macrogen.errors.PlanError`), with ``stats["stages"]``.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, Protocol
+
+from macrogen.asp.solving import Deadline
+from macrogen.errors import InputError, PlanError
+from macrogen.plan.result import Plan, PlanStatus, PlanStep, Value
+
+__all__ = ["Stager", "plan_in_stages"]
+
+
+class Stager(Protocol):
+    """What a domain offers for goal serialisation (the articulated plugin does)."""
+
+    def goal_count(self, path: str) -> int:
+        """How many goal entries the instance has (a stage adds some of them, in order)."""
+        ...
+
+    def stage(self, path: str, steps: Sequence[tuple[str, tuple[Value, ...]]], goals: int) -> str:
+        """The text of an instance: the state that ``steps`` (simple actions, one a step)
+        reach from the instance's initial state, with the first ``goals`` goal entries."""
+        ...
+
+
+def plan_in_stages(
+    encoding: Sequence[str],
+    instance: str,
+    stager: Stager,
+    per_stage: int,
+    *,
+    timeout: float | None = None,
+    **options: Any,
+) -> Plan:
+    """Plan ``instance`` ``per_stage`` goal entries at a time (see the module's docstring);
+    ``options`` are :func:`macrogen.plan.plan`'s, for every stage."""
+    from macrogen.plan import plan
+
+    if per_stage < 1:
+        raise InputError(f"a stage adds at least one goal entry, not {per_stage}")
+    deadline = Deadline(timeout)
+    total = stager.goal_count(instance)
+    steps: list[PlanStep] = []
+    simple: list[tuple[str, tuple[Value, ...]]] = []
+    stages: list[dict[str, Any]] = []
+    goals = 0
+    with tempfile.TemporaryDirectory(prefix="macrogen-stages-") as tmp:
+        while not stages or goals < total:
+            goals = min(total, goals + per_stage)
+            path = Path(tmp) / f"stage_{len(stages) + 1}.lp"
+            path.write_text(stager.stage(instance, simple, goals), encoding="utf-8")
+            left = deadline.left()
+            if left is not None and left <= 0:
+                return _timed_out(deadline, stages, options)
+            part = plan(list(encoding), str(path), timeout=left, **options)
+            stages.append(_stage_stats(part, goals))
+            if part.status == PlanStatus.TIMEOUT:
+                return _timed_out(deadline, stages, options)
+            if not part.solved:
+                raise PlanError(
+                    f"stage {len(stages)} (goal entries 1..{goals}) has no plan from the state "
+                    "the stages before it reached: planning in stages is incomplete where a "
+                    "stage can lead into a dead end; plan without --stages"
+                )
+            offset = 1 + max((s.step for s in steps), default=-1)
+            steps += [PlanStep(offset + s.step, s.action, s.args, s.expands_to) for s in part.steps]
+            simple += part.expanded
+    return _whole(encoding, instance, steps, stages, deadline, options)
+
+
+def _stage_stats(part: Plan, goals: int) -> dict[str, Any]:
+    return {
+        "goals": goals,
+        "status": str(part.status),
+        "length": part.length,
+        "optimal": part.optimal,
+        "total_s": part.stats.get("total_s"),
+    }
+
+
+def _timed_out(deadline: Deadline, stages: list[dict[str, Any]], options: dict[str, Any]) -> Plan:
+    stats = _stats(deadline, stages, options)
+    return Plan(PlanStatus.TIMEOUT, False, None, (), stats)
+
+
+def _stats(deadline: Deadline, stages: list[dict[str, Any]], options: dict[str, Any]) -> dict:
+    seconds = [s["total_s"] or 0.0 for s in stages]
+    return {
+        "ground_s": None,
+        "solve_s": None,
+        "total_s": round(deadline.elapsed(), 4),
+        "horizons": len(stages),
+        "trace": [],
+        "mode": f"{options.get('mode', 'incremental')}, in {len(stages)} stages",
+        "start_horizon": options.get("start_horizon", 0),
+        "stages": stages,
+        "stages_s": round(sum(seconds), 4),
+        "satisficing": True,
+    }
+
+
+def _whole(
+    encoding: Sequence[str],
+    instance: str,
+    steps: list[PlanStep],
+    stages: list[dict[str, Any]],
+    deadline: Deadline,
+    options: dict[str, Any],
+) -> Plan:
+    """The stages' plans as one plan, replayed on the encoding with the original instance."""
+    from macrogen.plan import _lower_bound, load_program
+    from macrogen.plan.replay import replay_expansion
+
+    program = load_program(list(encoding), [instance], options.get("dialects"))
+    constants = [x for k, v in (options.get("constants") or {}).items() for x in ("-c", f"{k}={v}")]
+    if not replay_expansion(program, steps, constants):
+        raise PlanError(
+            "the plan in stages cannot be replayed: the encoding has no choice rules for its "
+            "simple actions"
+        )
+    lower = _lower_bound(program, options.get("lower_bound"))
+    length = len({s.step for s in steps})
+    optimal = lower is not None and length == lower
+    return Plan(
+        PlanStatus.SOLVED,
+        optimal,
+        length,
+        tuple(steps),
+        _stats(deadline, stages, options),
+        lower_bound=lower,
+        horizon=length,
+    )
