@@ -119,19 +119,29 @@ satisficing() {
   TIMEOUT=$t bench $db incremental "--satisficing --config auto" "SAES-satisficing-unguided=$B/saes.lp" $INST/satisficing-ext
   # two threads: clingo's portfolio, one guided, one with its own heuristic (run it with JOBS=1)
   TIMEOUT=$t bench $db incremental "--satisficing --threads 2" "SAES-satisficing-2-threads=$B/saes.lp" $INST/satisficing-ext
+  # planning in stages: the goal two links at a time, each stage optimal (its own knowledge
+  # files and lower bound), from the state the stages before reached
+  TIMEOUT=$t bench $db incremental "--stages 2" "SAES-stages-2=$B/saes.lp" $INST/satisficing-ext
   "$M" report --db $db --format markdown --output $OUT/satisficing-${t}s-report.md
   # every stored plan against the domain's exact optimum and its lower bound
   .venv/bin/python - "$db" > $OUT/satisficing-${t}s-lengths.md <<'PY'
-import sys
+import os, sys
 from macrogen.bench.store import Store
 from macrogen.domains import find_plugin
+
+def here(path):
+    """The instance in this checkout (a store made in another worktree keeps its paths)."""
+    i = path.find("benchmarks/instances/")
+    return path if os.path.exists(path) or i < 0 else path[i:]
+
 print("| configuration | class | status | time (s) | length | lower bound | optimum | gap to bound | over optimum | called optimal |")
 print("|---|---|---|---:|---:|---:|---:|---:|---:|---|")
 with Store.create_or_open(sys.argv[1]) as store:
     rows = sorted(store.records(), key=lambda r: (r.encoding, r.links or 0, r.angles or 0))
     for r in rows:
-        plugin = find_plugin(r.instance_path)
-        opt, lb = plugin.optimum(r.instance_path), plugin.lower_bound(r.instance_path, 1, None)
+        path = here(r.instance_path)
+        plugin = find_plugin(path)
+        opt, lb = plugin.optimum(path), plugin.lower_bound(path, 1, None)
         if r.length is not None:  # a plan, even one that came past the time limit
             gap, over = f"{100 * (r.length - lb) / lb:.1f}%", f"{100 * (r.length - opt) / opt:.1f}%"
             assert r.length >= opt, "a plan shorter than the exact optimum"
