@@ -39,10 +39,13 @@ def solve_plans(
     save_dir: str | Path | None = None,
     on_result: Callable[[str, str], None] | None = None,
     lower_bound: LowerBound | None = None,
+    knowledge: bool = True,
 ) -> tuple[list[PlanTrace], list[str]]:
     """Plan every instance with the encoding (its files read as one program); the solved plans
     and notes on the others. ``save_dir`` keeps each plan as ``macrogen plan --json`` output
-    (with the instance and encoding added), named like the instance, for ``--plans`` later."""
+    (with the instance and encoding added), named like the instance, for ``--plans`` later.
+    ``knowledge``: as ``macrogen plan`` does by default, load the knowledge files of a shipped
+    model beside an encoding that is one (none when other files come with it)."""
     plans: list[PlanTrace] = []
     notes: list[str] = []
     roots = [Path(p) for p in instances]
@@ -54,6 +57,7 @@ def solve_plans(
             timeout=timeout,
             start_horizon=start_horizon,
             lower_bound=lower_bound,
+            knowledge=knowledge,
         )
         if on_result is not None:
             on_result(str(inst), result.status)
