@@ -170,9 +170,11 @@ def _role(s: SourceStatement, i: int, program: Program, fluents: set[tuple[str, 
 @dataclass
 class Instance:
     path: str
-    full: str
-    static: str  # without the rules that give fluents
+    full: str  # without its goal constraints
+    static: str  # without the rules that give fluents (nor the goal)
     bound: int | None
+    # constraints on the fluents at the horizon only: a PDDL problem's goal, translated
+    goal: str = ""
 
 
 def read_instance(
@@ -189,12 +191,16 @@ def read_instance(
         parsed = apply(parsed, convention, tm)
     keep: list[str] = []
     full: list[str] = []
+    goal: list[str] = []
     bound = None
     for s in parsed.statements:
         if s.kind in ("program", "dropped") or s.kind in PASSING_KINDS:
             continue
         text = s.internal_text.rstrip()
         if not text:
+            continue
+        if tm is not None and _is_goal(s, fluents, tm):
+            goal.append(text)
             continue
         full.append(text)
         if s.kind == "const" and s.name == horizon and s.value is not None:
@@ -203,4 +209,22 @@ def read_instance(
         if s.kind == "rule" and _head_key(s) in fluents:
             continue
         keep.append(text)
-    return Instance(path, "\n".join(full) + "\n", "\n".join(keep) + "\n", bound)
+    return Instance(
+        path, "\n".join(full) + "\n", "\n".join(keep) + "\n", bound, "\n".join(goal) + "\n"
+    )
+
+
+def _is_goal(s: SourceStatement, fluents: set[tuple[str, int]], tm: TimeModel) -> bool:
+    """``s`` is a constraint of the instance on fluents at the horizon only (``:- not
+    at(b1,roomb,timemax).``): the goal, which the checks of single steps leave out as they
+    leave out the encoding's."""
+    rule = s.rule
+    if s.kind != "rule" or rule is None or rule.head is not None or tm.multishot:
+        return False
+    refs = []
+    for atom, _ in atoms_of(rule):
+        if key(atom) not in fluents:
+            continue
+        pos = tm.positions.get(key(atom), len(atom.args) - 1)
+        refs.append(offset_in(atom.args[pos], None, tm))
+    return bool(refs) and all(r is not None and r.horizon for r in refs)

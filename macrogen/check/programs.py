@@ -281,7 +281,7 @@ class Context:
                 rules.append(f":- not {P}did({k},{i}).")
         text = (
             enc.core
-            + (enc.goal if goal else "")
+            + (enc.goal + self.inst.goal if goal else "")
             + start
             + self.occ(enc)
             + steps_exactly(n, [len(g) for g in steps])
@@ -298,6 +298,7 @@ class Context:
         text = (
             enc.core
             + enc.goal
+            + self.inst.goal
             + enc.initial
             + self.inst.full
             + self.occ(enc)

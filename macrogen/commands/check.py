@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import tempfile
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -240,7 +241,32 @@ def _used_params_only(m: MacroSpec) -> MacroSpec:
 
 
 def run(args: argparse.Namespace) -> int:
+    from macrogen.pddl import is_pddl
+
     options = _options(args)
+    if not any(is_pddl(f) for f in [args.base, args.macro, *args.instances]) and not any(
+        Path(f).is_dir() and is_pddl(args.base) for f in args.instances
+    ):
+        return _run(args, options, {})
+    # across the bridge: the PDDL files as the ASP the checker reads (macrogen.pddl.bridge)
+    from macrogen.pddl.bridge import bridge
+
+    for path, what in ((args.base, "the base domain"), (args.macro, "the macro domain")):
+        _encoding(path, what)
+    with tempfile.TemporaryDirectory(prefix="macrogen-check-") as tmp:
+        b = bridge(args.base, args.macro, args.instances, Path(tmp))
+        bridged = argparse.Namespace(
+            **{**vars(args), "base": b.base, "macro": b.macro, "instances": b.instances}
+        )
+        try:
+            return _run(bridged, options, b.names)
+        except MacrogenError as err:
+            raise b.original_place(err) from None
+
+
+def _run(args: argparse.Namespace, options: dict[str, Any], names: dict[str, str]) -> int:
+    from macrogen.pddl.bridge import original_names
+
     _refuse_misread(args)
     if args.mutants:
         operators = [op.strip() for op in args.operators.split(",") if op.strip()]
@@ -261,6 +287,7 @@ def run(args: argparse.Namespace) -> int:
         fail_fast=args.fail_fast,
         **options,
     )
+    report = original_names(report, names)
     if args.json:
         json.dump(report.to_json(), sys.stdout)
         sys.stdout.write("\n")
