@@ -484,3 +484,45 @@ def test_a_local_constraint_on_one_literal_is_a_precondition(tmp_path: Path) -> 
     enc.write_text(_PARALLEL + _ONE + ":- a(X,T), f(Y,T), Y != X.\n")
     with pytest.raises(InputError, match="the local constraint"):
         export_encoding([str(enc)])
+
+
+# ---------------------------------------------------------------------------------------------
+# parameters of the export's own
+
+LINE = str(DATA / "line.lp")
+LINE_4 = str(DATA / "line-4.lp")
+
+
+def test_a_precondition_variable_is_a_parameter_of_the_exports_own() -> None:
+    """``right``'s ``Y`` (the cell it leaves) is no parameter of the encoding: PDDL has no
+    other variables in a precondition, so the export adds it (and reads back)."""
+    x = export_encoding([LINE], [LINE_4])
+    right = next(a for a in x.actions if a.name == "right")
+    assert right.arity == 1 and len(right.params) == 2
+    assert "(at ?v1) (right_pre1 ?x ?v1)" in x.domain_text
+    read_pddl_text(x.domain_text, "domain.pddl")  # a PDDL domain the reader accepts
+
+
+def test_a_plan_gets_the_values_of_the_exports_own_parameters(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code, out, _ = run(capsys, "plan", LINE, LINE_4, "--json")
+    assert code == 0 and json.loads(out)["length"] == 2
+    (tmp_path / "p.json").write_text(out)
+    target = tmp_path / "p.plan"
+    args = ["--plan", str(tmp_path / "p.json"), "--out", str(target)]
+    code, _, err = run(capsys, "planfile", LINE, LINE_4, *args)
+    assert (code, err) == (0, "")
+    # the cells it leaves, by hand: hop from 1 to 3, right from 3 to 4
+    assert target.read_text().splitlines()[:2] == ["(hop n3 n1)", "(right n4 n3)"]
+    back = tmp_path / "back.json"
+    code, _, err = run(capsys, "planfile", LINE, LINE_4, "--plan", str(target), "--out", str(back))
+    assert (code, err) == (0, "")
+    assert json.loads(back.read_text())["plan"] == json.loads(out)["plan"]
+    if HAS_FD:  # Fast Downward's optimal plan of the exported task is this plan
+        from macrogen.pddl.fd import config, run_fd
+
+        x = export_encoding([LINE], [LINE_4])
+        assert x.problem_text is not None
+        fd = run_fd(x.domain_text, x.problem_text, config("hmax"), timeout=60)
+        assert fd.plan == target.read_text()

@@ -8,6 +8,7 @@ sequence of (action schema, spec step) pairs, or a :class:`SpecError` at the spe
 from __future__ import annotations
 
 import difflib
+from dataclasses import replace
 
 from macrogen.errors import SpecError
 from macrogen.model import ActionSchema, Domain
@@ -25,8 +26,9 @@ def flatten(
         raise SpecError(f"the macro '{spec.name}' is cyclic ({chain})", spec.location)
     out: Steps = []
     for step in spec.steps:
-        action = domain.action(step.action)
+        action = _action(domain, step)
         if action is not None:
+            step = replace(step, action=action.name)
             _check_arity(action, step)
             out.append((action, step))
             continue
@@ -45,6 +47,24 @@ def flatten(
     if not out:
         raise SpecError(f"the macro '{spec.name}' has no steps", spec.location)
     return out
+
+
+def _action(domain: Domain, step: SpecStep) -> ActionSchema | None:
+    """The action a step names; in a PDDL domain, whose names are case-insensitive, the one
+    action of that name in any case (``changeAngle`` for ``changeangle``), refused when
+    several differ only in case."""
+    action = domain.action(step.action)
+    if action is not None or domain.convention != "pddl":
+        return action
+    found = [a for a in domain.actions if a.name.lower() == step.action.lower()]
+    if len(found) > 1:
+        names = ", ".join(sorted(a.name for a in found))
+        raise SpecError(
+            f"'{step.action}' names several actions of the PDDL domain ({names}), whose names "
+            "are case-insensitive: rename one of them",
+            step.location,
+        )
+    return found[0] if found else None
 
 
 def _check_arity(action: ActionSchema, step: SpecStep) -> None:

@@ -23,9 +23,9 @@ from pddl.parser.problem import ProblemParser
 from macrogen.errors import InputError, SourceLocation
 from macrogen.fileio import read_text
 from macrogen.model import NOT, ActionSchema, Atom, BodyLit, Cmp, Effect, Lit, Sym, Term, Var
-from macrogen.pddl.reader import PddlSource, internal_name, parse_guarded
+from macrogen.pddl.reader import PddlSource, clingo_name, parse_guarded
 
-__all__ = ["domain_asp", "problem_asp"]
+__all__ = ["domain_asp", "problem_asp", "problem_asp_text"]
 
 
 def _term(t: Term) -> str:
@@ -38,7 +38,7 @@ def _atom(a: Atom, time: str | None = None) -> str:
     args = [_term(x) for x in a.args]
     if time is not None:
         args.append(time)
-    return f"{a.pred.lower()}({','.join(args)})" if args else a.pred.lower()
+    return f"{a.pred}({','.join(args)})" if args else a.pred
 
 
 def _lit(b: BodyLit, fluents: set[str], time: str = "T") -> str:
@@ -69,7 +69,7 @@ def domain_asp(source: PddlSource) -> str:
     """The encoding of ``source``'s actions (no instance: see :func:`problem_asp`)."""
     d = source.domain
     fluents = {f.name for f in d.fluents}
-    names = {s.name.lower() for s in (*d.fluents, *d.statics)} | {a.name for a in d.actions}
+    names = {s.name for s in (*d.fluents, *d.statics)} | {a.name for a in d.actions}
     for n in sorted(names):
         if n in ("time", "object", "timemax") or n in {f"del_{f}" for f in fluents}:
             raise InputError(
@@ -98,7 +98,7 @@ def domain_asp(source: PddlSource) -> str:
         for e in (*a.add, *a.conditional):
             lines.append(f"{_atom(e.atom, 'T+1')} :- {', '.join(_effect_body(a, e, fluents))}.")
         for e in a.delete:
-            head = f"del_{e.atom.pred.lower()}({','.join([*map(_term, e.atom.args), 'T'])})"
+            head = f"del_{e.atom.pred}({','.join([*map(_term, e.atom.args), 'T'])})"
             deletes.setdefault(e.atom.pred, []).append(
                 f"{head} :- {', '.join(_effect_body(a, e, fluents))}."
             )
@@ -110,7 +110,7 @@ def domain_asp(source: PddlSource) -> str:
         frame += f"{_atom(Atom(f.name, tuple(Var(v) for v in vs)), 'T')}, time(T), T < timemax"
         if f.name in deletes:
             lines.extend(deletes[f.name])
-            frame += f", not del_{f.name.lower()}({','.join([*vs, 'T'])})"
+            frame += f", not del_{f.name}({','.join([*vs, 'T'])})"
         lines.append(frame + ".")
     lines.append("")
     choices = "; ".join(f"{_atom(Atom(a.name, (Var('_'),) * a.arity), 'T')}" for a in d.actions)
@@ -131,7 +131,11 @@ def _effect_body(a: ActionSchema, e: Effect, fluents: set[str]) -> list[str]:
 def problem_asp(source: PddlSource, path: str) -> str:
     """The facts of the PDDL problem ``path`` over ``source``'s domain: objects with their
     types, the initial state at time 0, the goal as constraints at ``timemax``."""
-    text = read_text(path, "PDDL problem")
+    return problem_asp_text(source, read_text(path, "PDDL problem"), path)
+
+
+def problem_asp_text(source: PddlSource, text: str, path: str) -> str:
+    """:func:`problem_asp` of the problem's text."""
     problem: Problem = parse_guarded(ProblemParser(), text, path)
     where = SourceLocation(path, 1, 1)
     d = source.domain
@@ -143,26 +147,35 @@ def problem_asp(source: PddlSource, path: str) -> str:
         lines.append(f"object({name}).")
         for t in sorted(str(t) for t in o.type_tags):
             if t != "object":
-                lines.append(f"{internal_name(t).lower()}({name}).")
+                lines.append(f"{_name(source, str(t))}({name}).")
     for f in sorted(problem.init, key=str):
         if not isinstance(f, Predicate):
             raise InputError(f"the initial fact '{f}' is not read (atoms are)", where)
-        a = _ground(f, where)
+        a = _ground(source, f)
         lines.append(f"{_atom(a, '0' if a.pred in fluents else None)}.")
     for g in _conjuncts(problem.goal, where):
         if isinstance(g, Predicate):
-            a = _ground(g, where)
+            a = _ground(source, g)
             lines.append(f":- not {_atom(a, 'timemax' if a.pred in fluents else None)}.")
         elif isinstance(g, Not) and isinstance(g.argument, Predicate):
-            a = _ground(g.argument, where)
+            a = _ground(source, g.argument)
             lines.append(f":- {_atom(a, 'timemax' if a.pred in fluents else None)}.")
         else:
             raise InputError(f"the goal '{g}' is not read (a conjunction of literals is)", where)
     return "\n".join(lines) + "\n"
 
 
-def _ground(p: Predicate, where: SourceLocation) -> Atom:
-    return Atom(internal_name(str(p.name)), tuple(Sym(str(t.name)) for t in p.terms))
+def _ground(source: PddlSource, p: Predicate) -> Atom:
+    return Atom(_name(source, str(p.name)), tuple(Sym(str(t.name)) for t in p.terms))
+
+
+def _name(source: PddlSource, pddl_name: str) -> str:
+    """The domain's name for a predicate or type of a problem: PDDL names are
+    case-insensitive, the translation spells them as the domain does."""
+    for mine, theirs in source.names.items():
+        if theirs.lower() == pddl_name.lower():
+            return mine
+    return clingo_name(pddl_name)
 
 
 def _conjuncts(f: object, where: SourceLocation) -> Iterable[object]:

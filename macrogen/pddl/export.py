@@ -26,6 +26,7 @@ from pddl.logic.terms import Constant, Variable
 from pddl.requirements import Requirements
 
 from macrogen.model import Atom, Domain, Term, Var
+from macrogen.pddl.aspnames import names_comment
 from macrogen.pddl.fragment import check_fragment, const_names
 from macrogen.pddl.grounding import Facts, ground_facts
 from macrogen.pddl.lifted import LiftedAction, LiftedEffect, PLit, constants_of, lift_action
@@ -153,7 +154,8 @@ def export_encoding(
         predicates=_predicates(x),
         actions=pddl_actions,
     )
-    x.domain_text = _header(encoding) + domain_to_string(pd) + "\n"
+    asp = {pddl: str(key[1]) for key, pddl in x.preds.forward.items() if isinstance(key, tuple)}
+    x.domain_text = _header(encoding) + names_comment(asp) + domain_to_string(pd) + "\n"
     if facts is not None:
         x.problem_text = _header([*encoding, *instances]) + _problem(x, pd, facts, constants)
     return x

@@ -15,8 +15,9 @@ its ``forall`` variables. What reads the state in another way is refused at its 
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
+from macrogen.compose.terms import subst_atom, subst_lit
 from macrogen.errors import InputError, SourceLocation
 from macrogen.model import (
     NOT,
@@ -35,6 +36,7 @@ from macrogen.model import (
     Term,
     Var,
 )
+from macrogen.walk import lit_vars
 
 __all__ = ["LiftedAction", "LiftedEffect", "PLit", "Relation", "is_simple", "lift_action"]
 
@@ -220,6 +222,7 @@ def lift_action(domain: Domain, consts: frozenset[str], schema: ActionSchema) ->
     """``schema`` in PDDL's fragment, or :class:`InputError` at the place of what is not."""
     lf = _Lifter(domain, consts, schema)
     _refuse_state_readers(lf, schema)
+    schema, own = _precondition_variables(lf, schema)
     for b in schema.static:
         if domain.time_var in set(b.vars()):
             raise InputError(
@@ -227,7 +230,7 @@ def lift_action(domain: Domain, consts: frozenset[str], schema: ActionSchema) ->
                 "may occur at any step)",
                 schema.location,
             )
-    top = _Scope()
+    top = _Scope(fresh=own)
     for b in schema.static:
         lf.condition(b, top, schema.location)
     for a in schema.pre:
@@ -253,6 +256,33 @@ def lift_action(domain: Domain, consts: frozenset[str], schema: ActionSchema) ->
         tuple(lf.relations),
         schema.location,
     )
+
+
+def _precondition_variables(lf: _Lifter, s: ActionSchema) -> tuple[ActionSchema, list[str]]:
+    """The precondition's variables that are no parameters (``Y`` in ``{ right(X,T) } :-
+    at(Y,T), X = Y+1``: some cell) renamed apart, as parameters of the export's own: PDDL has
+    no other variables in a precondition, and the effects' rules have their own ``Y``."""
+    body = [*s.static, *(Lit(a) for a in s.pre), *(Lit(a, NOT) for a in s.pre_neg)]
+    seen: list[str] = []
+    for b in body:
+        seen.extend(v for v in sorted(lit_vars(b)) if v not in s.params and v not in seen)
+    seen = [v for v in seen if v != lf.domain.time_var]
+    if not seen:
+        return s, []
+    for b in body:
+        lf.taken |= lit_vars(b)
+    for e in (*s.add, *s.delete, *s.conditional):
+        for c in e.condition:
+            lf.taken |= lit_vars(c)
+    names = {v: lf.fresh() for v in seen}
+    sub: dict[str, Term] = {v: Var(n) for v, n in names.items()}
+    renamed = replace(
+        s,
+        static=tuple(subst_lit(b, sub) for b in s.static),
+        pre=tuple(subst_atom(a, sub) for a in s.pre),
+        pre_neg=tuple(subst_atom(a, sub) for a in s.pre_neg),
+    )
+    return renamed, list(names.values())
 
 
 def _refuse_state_readers(lf: _Lifter, s: ActionSchema) -> None:

@@ -18,8 +18,9 @@ import clingo
 from macrogen.asp.solving import term_of
 from macrogen.errors import InputError, PlanError, SourceLocation
 from macrogen.fileio import read_text
-from macrogen.model import Cmp, Domain, Num, Str, Sym, Term, Var
+from macrogen.model import Cmp, Domain, Expansion, Num, Str, Sym, Term, Var
 from macrogen.pddl.export import Export
+from macrogen.pddl.header import pddl_key
 from macrogen.plan.program import Program
 from macrogen.plan.reading import value, value_of
 from macrogen.plan.replay import replay, replay_expansion
@@ -41,13 +42,23 @@ def _symbol(t: Term) -> clingo.Symbol:
     return clingo.parse_term(str(t))
 
 
-def read_pddl_plan(path: str, export: Export, program: Program) -> list[PlanStep]:
+def read_pddl_plan(
+    path: str, export: Export, program: Program, macros: dict[str, Expansion] | None = None
+) -> list[PlanStep]:
     """The steps of the PDDL plan file ``path`` (``InputError`` at the place of a line
-    that is not a step of the exported domain)."""
-    return read_pddl_plan_text(read_text(path, "PDDL plan"), path, export, program)
+    that is not a step of the exported domain); a step of one of ``macros`` (the macros of
+    a PDDL domain composed on the export, :func:`~macrogen.pddl.header.header_expansions`)
+    is its steps over the export."""
+    return read_pddl_plan_text(read_text(path, "PDDL plan"), path, export, program, macros)
 
 
-def read_pddl_plan_text(text: str, path: str, export: Export, program: Program) -> list[PlanStep]:
+def read_pddl_plan_text(
+    text: str,
+    path: str,
+    export: Export,
+    program: Program,
+    macros: dict[str, Expansion] | None = None,
+) -> list[PlanStep]:
     steps: list[PlanStep] = []
     for n, line in enumerate(text.splitlines(), 1):
         body = line.split(";", 1)[0]
@@ -58,8 +69,25 @@ def read_pddl_plan_text(text: str, path: str, export: Export, program: Program) 
         m = _STEP.fullmatch(body.strip())
         if m is None:
             raise InputError("expected a step '(action object ...)'", where)
-        steps.append(_step(export, program, len(steps), m.group(1), m.group(2).split(), where))
+        for name, words in _expand(macros or {}, m.group(1), m.group(2).split(), where):
+            steps.append(_step(export, program, len(steps), name, words, where))
     return steps
+
+
+def _expand(
+    macros: dict[str, Expansion], name: str, words: list[str], where: SourceLocation
+) -> list[tuple[str, list[str]]]:
+    """A step of a macro of the composed PDDL domain as its steps (the action's objects are
+    the macro's parameters, in its spec's order); another step as it is."""
+    macro = macros.get(pddl_key(name))
+    if macro is None:
+        return [(name, words)]
+    if len(words) != len(macro.params):
+        raise InputError(
+            f"{name} takes {len(macro.params)} objects, the step gives {len(words)}", where
+        )
+    steps = macro.map_back([Sym(w.lower()) for w in words])
+    return [(s.action, [str(a) for a in s.args]) for s in steps]
 
 
 def _step(
@@ -112,25 +140,27 @@ def _term(v: Value, export: Export) -> Term:
 
 def pddl_plan_text(steps: Sequence[PlanStep], export: Export, *, expand: bool) -> str:
     """``steps`` as a PDDL plan over the export (macro steps as their simple steps when
-    ``expand``); refused for an action with parameters of the export's own, whose values
-    the plan does not give."""
-    lines = []
+    ``expand``). An action with parameters of the export's own (a wildcard or a computed
+    argument in a precondition) gets values that meet its precondition along the plan
+    (:mod:`macrogen.pddl.witness`)."""
+    lines: list[tuple[str, list[str]]] = []
+    own = False
     for s in steps:
         parts = s.expands_to if expand and s.expands_to is not None else ((s.action, s.args),)
         for name, args in parts:
             action = next((a for a in export.actions if a.name == name), None)
             if action is None:
                 raise InputError(f"the plan's action {name} is no action of the encoding")
-            if len(action.params) != action.arity:
-                raise InputError(
-                    f"{name} has parameters of the export's own (a wildcard or a computed "
-                    "argument): the plan does not give their values"
-                )
-            words = [export.preds.forward[("action", name)]]
-            words += [export.objects.value(_term(v, export)) for v in args]
-            lines.append(f"({' '.join(words)})")
-    lines.append(f"; cost = {len(lines)} (unit cost)")
-    return "\n".join(lines) + "\n"
+            own = own or len(action.params) != action.arity
+            words = [export.objects.value(_term(v, export)) for v in args]
+            lines.append((export.preds.forward[("action", name)], words))
+    if own:
+        from macrogen.pddl.witness import complete_steps
+
+        lines = complete_steps(export, lines)
+    text = [f"({' '.join([name, *words])})" for name, words in lines]
+    text.append(f"; cost = {len(lines)} (unit cost)")
+    return "\n".join(text) + "\n"
 
 
 def first_step(domain: Domain) -> int:

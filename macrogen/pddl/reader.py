@@ -47,6 +47,7 @@ from macrogen.model import (
     Term,
     Var,
 )
+from macrogen.pddl.aspnames import read_names_comment
 from macrogen.pddl.sexp import SList, SToken, read_sexps
 
 __all__ = [
@@ -101,10 +102,20 @@ class PddlSource:
     pddl: PddlDomain
     # internal name -> PDDL name, for predicates, types, constants and actions
     names: dict[str, str] = field(default_factory=dict)
+    # PDDL name -> ASP name, from the comment an exported domain carries (.aspnames)
+    asp_names: dict[str, str] = field(default_factory=dict)
 
 
 def internal_name(name: str) -> str:
     return str(name).replace("-", "_")
+
+
+def clingo_name(name: str) -> str:
+    """A PDDL name as a clingo name: ``-`` written ``_``, in lower case when it starts with a
+    capital (``Pick`` is ``pick``: a clingo name starts with a small letter), else as spelt
+    (``changeAngle``)."""
+    n = internal_name(name)
+    return n.lower() if n[:1].isupper() else n
 
 
 def internal_var(name: str) -> str:
@@ -124,7 +135,7 @@ def read_pddl_text(text: str, file: str = "<domain.pddl>") -> PddlSource:
     tree = read_sexps(text, file)
     define = _check_structure(tree, file)
     parsed = _parse(text, file, define)
-    return _Reader(parsed, define, file).run()
+    return _Reader(parsed, define, file, read_names_comment(text, file)).run()
 
 
 # ---------------------------------------------------------------------------------------------
@@ -274,7 +285,9 @@ def parse_guarded(parser: Any, text: str, file: str) -> Any:
     except lark.exceptions.VisitError as e:
         inner = e.orig_exc
         raise InputError(_message(inner), SourceLocation(file, 1, 1)) from None
-    except (PDDLError, ValueError, TypeError, AssertionError) as e:
+    except (PDDLError, ValueError, TypeError, AssertionError, lark.exceptions.LarkError) as e:
+        # lark's ParseError too: the pddl package raises it from its callbacks ("Constant
+        # 'n0' not defined."), which is no UnexpectedInput
         raise InputError(_message(e), SourceLocation(file, 1, 1)) from None
     finally:
         # the pddl package sets sys.tracebacklimit to 0 and may leave it so
@@ -310,7 +323,10 @@ def _message(e: BaseException) -> str:
 
 
 class _Reader:
-    def __init__(self, parsed: PddlDomain, define: SList, file: str) -> None:
+    def __init__(
+        self, parsed: PddlDomain, define: SList, file: str, asp_names: dict[str, str]
+    ) -> None:
+        self.asp_names = asp_names
         self.parsed = parsed
         self.define = define
         self.file = file
@@ -326,7 +342,7 @@ class _Reader:
 
     def name(self, pddl_name: object, kind: str) -> str:
         text = str(pddl_name)
-        mine = internal_name(text)
+        mine = self.asp_names.get(text.lower()) or clingo_name(text)
         other = self.names.get(mine)
         if other is not None and other != text:
             raise InputError(
@@ -381,7 +397,7 @@ class _Reader:
             time_positions=tuple((f.name, f.arity, f.arity - 1) for f in fluents),
             convention="pddl",
         )
-        return PddlSource(domain, d, dict(self.names))
+        return PddlSource(domain, d, dict(self.names), dict(self.asp_names))
 
     def _rank(self, a: Action) -> int:
         key = str(a.name).lower()

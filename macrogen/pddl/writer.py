@@ -24,6 +24,7 @@ from pddl.requirements import Requirements
 from macrogen.compose import Composition
 from macrogen.errors import CompositionError
 from macrogen.model import NOT, POS, ActionSchema, Atom, BodyLit, Cmp, Effect, Lit, Sym, Term, Var
+from macrogen.pddl.aspnames import names_comment
 from macrogen.pddl.reader import PddlSource
 
 __all__ = ["macro_domain_text", "schema_action", "schemas_domain_text"]
@@ -203,7 +204,11 @@ def macro_domain_text(
         action, used = schema_action(source, c.macro.schema)
         actions.append(action)
         requirements |= used
-    return _header(compositions) + _text(source, requirements, actions)
+    return (
+        _header(compositions)
+        + names_comment(source.asp_names)
+        + _text(source, requirements, actions)
+    )
 
 
 def schemas_domain_text(source: PddlSource, schemas: Sequence[ActionSchema]) -> str:
@@ -215,7 +220,7 @@ def schemas_domain_text(source: PddlSource, schemas: Sequence[ActionSchema]) -> 
         action, used = schema_action(source, s)
         actions.append(action)
         requirements |= used
-    return _text(source, requirements, actions)
+    return names_comment(source.asp_names) + _text(source, requirements, actions)
 
 
 def _text(source: PddlSource, requirements: set[Requirements], actions: list[Action]) -> str:
@@ -232,7 +237,8 @@ def _text(source: PddlSource, requirements: set[Requirements], actions: list[Act
 
 
 def _ordered(source: PddlSource) -> list[Action]:
-    by_name = {str(a.name).replace("-", "_"): a for a in source.pddl.actions}
+    internal = {pddl.lower(): mine for mine, pddl in source.names.items()}
+    by_name = {internal.get(str(a.name).lower(), str(a.name)): a for a in source.pddl.actions}
     return [by_name[s.name] for s in source.domain.actions]
 
 

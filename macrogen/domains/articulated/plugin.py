@@ -34,7 +34,10 @@ from macrogen.fileio import read_text
 
 __all__ = ["PLUGIN", "ArticulatedPlugin", "check_instance", "describe", "lower_bound"]
 
-_SNIFF = re.compile(r"\bhasAngle\s*\(")
+# a link is a number (or a variable), never a symbolic constant: the facts of a PDDL problem
+# that 'macrogen export' wrote (hasAngle(n1,n270,0), its objects for numbers) are not the
+# published format, and no knowledge of the model applies to them
+_SNIFF = re.compile(r"\bhasAngle\s*\(\s*(?![a-z])")
 
 
 def check_instance(path: str, model: Model | None = None) -> tuple[Instance | None, InstanceCheck]:
@@ -126,7 +129,8 @@ class ArticulatedPlugin:
     variants: tuple[str, ...] = ("simple", "extended")
 
     def recognises(self, text: str) -> bool:
-        """Both models state the links' angles with ``hasAngle/3``; nothing else is asked."""
+        """Both models state the links' angles with ``hasAngle/3`` (a link a number or a
+        variable); nothing else is asked."""
         return _SNIFF.search(text) is not None
 
     def check(self, path: str, variant: str | None = None) -> InstanceCheck:
