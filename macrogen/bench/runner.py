@@ -88,10 +88,14 @@ def planner_command(task: Task, planner: Sequence[str] = DEFAULT_PLANNER) -> lis
     """The command line that plans ``task``: the one place where it is built."""
     enc = task.encoding
     cmd = [*planner, str(enc.files[0]), str(task.instance.path), "--json"]
-    cmd += ["--timeout", _number(task.settings.timeout), "--mode", task.settings.mode]
+    cmd += ["--timeout", _number(task.settings.timeout)]
+    if enc.backend:
+        cmd += ["--backend", "fd", "--fd-config", enc.backend]
+    else:
+        cmd += ["--mode", task.settings.mode]
     for extra in enc.files[1:]:
         cmd += ["--add", str(extra)]
-    return [*cmd, *task.settings.planner_args]
+    return [*cmd, *task.planner_args]
 
 
 def _number(value: float) -> str:
@@ -158,11 +162,11 @@ def record_for(task: Task, result: RunResult, env: Environment) -> Record:
         family=task.instance.family,
         links=task.instance.links,
         angles=task.instance.angles,
-        mode=s.mode,
+        mode=task.mode,
         timeout_s=float(s.timeout),
         memory_limit_mb=s.memory_mb,
         grace_s=float(s.grace),
-        planner_args=s.planner_args_json,
+        planner_args=json.dumps(list(task.planner_args)),
         status=result.status,
         planner_status=result.planner_status,
         optimal=result.optimal,

@@ -66,16 +66,20 @@ def sha256_file(path: Path, what: str = "file") -> str:
 
 @dataclass(frozen=True)
 class Encoding:
-    """A named encoding: its files (the first is the main one) and their digests."""
+    """A named encoding: its files (the first is the main one) and their digests; with a
+    ``backend``, a Fast Downward configuration (``hmax``), planned by ``plan --backend fd``."""
 
     name: str
     files: tuple[Path, ...]
     file_hashes: tuple[str, ...]
+    backend: str | None = None
 
     @property
     def sha256(self) -> str:
-        """sha256 over the parts' hex digests, one per line, in order."""
-        return hashlib.sha256("\n".join(self.file_hashes).encode()).hexdigest()
+        """sha256 over the parts' hex digests, one per line, in order (and the Fast Downward
+        configuration: another planner is another run)."""
+        lines = [*self.file_hashes, *([f"fd:{self.backend}"] if self.backend else [])]
+        return hashlib.sha256("\n".join(lines).encode()).hexdigest()
 
     def files_json(self) -> str:
         """The parts as JSON: ``[{"path": ..., "sha256": ...}, ...]``."""
@@ -153,6 +157,18 @@ class Task:
     settings: Settings
 
     @property
+    def mode(self) -> str:
+        """The planner's mode, ``fd:CONFIG`` for an encoding planned by Fast Downward."""
+        backend = self.encoding.backend
+        return f"fd:{backend}" if backend else self.settings.mode
+
+    @property
+    def planner_args(self) -> tuple[str, ...]:
+        """The extra planner options: the clingo planner's, none for Fast Downward (which
+        refuses the clingo planner's options)."""
+        return () if self.encoding.backend else self.settings.planner_args
+
+    @property
     def key(self) -> RunKey:
         """What makes two runs the same run: a stored row with this key is not run again."""
         return (
@@ -160,9 +176,9 @@ class Task:
             self.encoding.sha256,
             self.instance.name,
             self.instance.sha256,
-            self.settings.mode,
+            self.mode,
             float(self.settings.timeout),
-            self.settings.planner_args_json,
+            json.dumps(list(self.planner_args)),
         )
 
     @property
@@ -175,6 +191,7 @@ class Task:
             "encoding": self.encoding.name,
             "encoding_files": [str(p) for p in self.encoding.files],
             "encoding_file_hashes": list(self.encoding.file_hashes),
+            "backend": self.encoding.backend,
             "instance": self.instance.name,
             "instance_path": str(self.instance.path),
             "instance_hash": self.instance.sha256,
@@ -190,7 +207,8 @@ class Task:
     def from_json(cls, data: Mapping[str, Any], where: str) -> Task:
         """Rebuild a task from :meth:`to_json`, checking that no file changed since."""
         try:
-            encoding = load_encoding(data["encoding"], [Path(p) for p in data["encoding_files"]])
+            files = [Path(p) for p in data["encoding_files"]]
+            encoding = load_encoding(data["encoding"], files, data.get("backend"))
             name = str(data["instance"])
             family = str(data["family"]) if "family" in data else family_of(name)
             instance = load_instance(Path(data["instance_path"]), name, family)
@@ -213,8 +231,16 @@ class Task:
         return cls(encoding, instance, settings)
 
 
-def load_encoding(name: str, files: Sequence[Path]) -> Encoding:
+def load_encoding(name: str, files: Sequence[Path], backend: str | None = None) -> Encoding:
     """An :class:`Encoding` from its name and files, hashing each file."""
+    if backend is not None:
+        from macrogen.pddl.fd import CONFIGS
+
+        if backend not in CONFIGS:
+            raise InputError(
+                f"encoding {name}: unknown Fast Downward configuration 'fd:{backend}' "
+                f"(expected one of {', '.join(f'fd:{c}' for c in CONFIGS)})"
+            )
     if not _NAME.match(name):
         raise InputError(
             f"bad encoding name {name!r} (letters, digits, '_', '.', '-'; not first '_.-')"
@@ -222,11 +248,12 @@ def load_encoding(name: str, files: Sequence[Path]) -> Encoding:
     if not files:
         raise InputError(f"encoding {name} has no file")
     hashes = tuple(sha256_file(p, "encoding file") for p in files)
-    return Encoding(name, tuple(files), hashes)
+    return Encoding(name, tuple(files), hashes, backend)
 
 
 def parse_encodings(specs: Iterable[str]) -> tuple[Encoding, ...]:
-    """Read ``NAME=PATH[+PATH...],...`` (several specs are joined), in the order given.
+    """Read ``NAME=PATH[+PATH...][@fd:CONFIG],...`` (several specs are joined), in the order
+    given; ``@fd:CONFIG`` plans the encoding with Fast Downward in that configuration.
 
     Paths are made absolute, so that the store and Slurm tasks do not depend on the working
     directory.
@@ -240,10 +267,19 @@ def parse_encodings(specs: Iterable[str]) -> tuple[Encoding, ...]:
             name, sep, paths = item.partition("=")
             if not sep or not name.strip() or not paths.strip():
                 raise InputError(f"malformed --encodings item {item!r} (expected NAME=PATH)")
+            paths, at, planner = paths.rpartition("@") if "@" in paths else (paths, "", "")
+            backend = None
+            if at:
+                kind, colon, backend = planner.strip().partition(":")
+                if kind != "fd" or not colon or not backend:
+                    raise InputError(
+                        f"malformed --encodings item {item!r} (expected NAME=PATH@fd:CONFIG)"
+                    )
             parts = [p.strip() for p in paths.split("+")]
             if not all(parts):
                 raise InputError(f"malformed --encodings item {item!r} (an empty file name)")
-            encodings.append(load_encoding(name.strip(), [Path(p).absolute() for p in parts]))
+            files = [Path(p).absolute() for p in parts]
+            encodings.append(load_encoding(name.strip(), files, backend))
     if not encodings:
         raise InputError("no encoding given (--encodings NAME=PATH,...)")
     seen: set[str] = set()
