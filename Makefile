@@ -1,5 +1,8 @@
 # The two set-up commands of the README: `make demo` and `make test`.
 # Both create .venv in the checkout and install macrogen into it (nothing else is needed).
+# The fd extra (Fast Downward's binaries, up-fast-downward) is installed too, so that the
+# tests of `plan --backend fd` and of fd configurations in `bench` run rather than skip:
+# measured, its install took 8-14 s and those tests 18 s (docs/pddl.md).
 PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
@@ -10,7 +13,7 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test,plot]'
+	$(PY) -m pip install --quiet -e '.[test,plot,fd]'
 	touch $(STAMP)
 
 demo: $(STAMP)

@@ -58,14 +58,17 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "0 PROVED, 1 NOT EQUIVALENT, 2 bad input, 3 time out, 4 EQUIVALENT ON REACHABLE "
         "STATES (not proved).",
     )
-    p.add_argument("base", help="the base encoding (one-shot)")
-    p.add_argument("macro", help="the macro encoding (one-shot)")
+    p.add_argument("base", help="the base encoding (one-shot), or a PDDL domain (docs/pddl.md)")
+    p.add_argument(
+        "macro", help="the macro encoding (one-shot), or a PDDL macro domain that compose wrote"
+    )
     p.add_argument(
         "--instances",
         nargs="+",
         required=True,
         metavar="PATH",
-        help="instance files, or directories searched for *.lp",
+        help="instance files, or directories searched for *.lp (PDDL problem files, or "
+        "directories of them, with a PDDL base domain)",
     )
     p.add_argument(
         "--spec",
@@ -244,9 +247,7 @@ def run(args: argparse.Namespace) -> int:
     from macrogen.pddl import is_pddl
 
     options = _options(args)
-    if not any(is_pddl(f) for f in [args.base, args.macro, *args.instances]) and not any(
-        Path(f).is_dir() and is_pddl(args.base) for f in args.instances
-    ):
+    if not any(is_pddl(f) for f in [args.base, args.macro, *args.instances]):
         return _run(args, options, {})
     # across the bridge: the PDDL files as the ASP the checker reads (macrogen.pddl.bridge)
     from macrogen.pddl.bridge import bridge
