@@ -369,3 +369,100 @@ def test_the_studys_linkToCentral_Grasp_is_not_proved(tmp_path: Path) -> None:
         for t in texts
     ), texts
     assert any("has the negative precondition not in_centre(J1)" in t for t in texts), texts
+
+
+# ---------------------------------------------------------------------------------------------
+# a hand-written macro's own helpers (renamed, fewer arguments) against the composition's
+
+HELPERS = DATA / "helpers"
+DIAL = str(HELPERS / "dial.lp")
+DIAL_SPEC = str(HELPERS / "turn_lock.macros")
+
+
+def _dial_check(macro_file: str) -> tuple[int, list[str]]:
+    report = check(DIAL, macro_file, [str(HELPERS / "dial_inst.lp")], spec=DIAL_SPEC, depth=3)
+    proof = report.proof.of("turn_lock")
+    assert proof is not None
+    return report.exit_status, list(proof.notes) + [d.text for d in proof.differences]
+
+
+def test_a_renamed_projected_helper_is_proved() -> None:
+    """good(A,B,T) for the composition's turn_lock__ok_1(D,A,B,A,B,T): PROVED, and the
+    instances (clingo on both encodings) agree."""
+    status, texts = _dial_check(str(HELPERS / "dial_macros.lp"))
+    assert status == 0, texts
+    assert any("helper good/3 read as turn_lock__ok_1/6" in t for t in texts), texts
+
+
+def test_a_renamed_helper_with_another_body_is_not_proved_and_found_different() -> None:
+    status, texts = _dial_check(str(HELPERS / "dial_macros_skip.lp"))
+    assert status == 1, texts  # a reachable state shows it: 0 -> 2 in one turn
+    assert not any("read as" in t for t in texts)
+    assert any("has the auxiliary rule good(A,B,T)" in t and "B = A+2" in t for t in texts)
+
+
+@pytest.mark.parametrize(
+    "change",
+    [
+        # a rule that is not the macro's derives the helper too: it may not be read as one
+        ("", "good(0,2,T) :- time(T).\n"),
+        # the constraint reads the helper's arguments the other way round
+        (":- turn_lock(D,A,B,T), not good(A,B,T).", ":- turn_lock(D,A,B,T), not good(B,A,T)."),
+        # the helper is another arity's too
+        ("", "good(0,T) :- time(T).\n"),
+    ],
+)
+def test_a_helper_that_is_not_the_compositions_is_not_read_as_it(
+    tmp_path: Path, change: tuple[str, str]
+) -> None:
+    text = Path(HELPERS / "dial_macros.lp").read_text()
+    old, new = change
+    assert old in text
+    text = text.replace(old, new) if old else text + new
+    out = tmp_path / "macros.lp"
+    out.write_text(text)
+    status, texts = _dial_check(str(out))
+    assert status != 0 and not any("read as" in t for t in texts), texts
+
+
+@pytest.mark.skipif(not STUDY.is_dir(), reason="the study's files are not in ../shared/study")
+def test_the_studys_rotation_macro_with_its_own_helper_name_reads_as_composed(
+    tmp_path: Path,
+) -> None:
+    """changeAngle ; release composed over the study's SAES, then written as by hand: the
+    composition's changeAngle_release__ok_1/12 as rot_ok/5 (without the macro's arguments).
+    The renamed helper changes nothing in the symbolic check (the composed text itself is not
+    proved: the study's `affected` helper of the far side is read as a conditional effect of
+    the macro, not of the composition); a helper with another body differs."""
+    import re
+
+    base_file = str(STUDY / "saes_encoding_only_single.asp")
+    spec = tmp_path / "one.macros"
+    spec.write_text(
+        "macro changeAngle_release(L1,L2,J,G1,G2,A1,A2) =\n"
+        "    changeAngle(L1,L2,J,A1,A2,G1,G2) ; release_links(L1,L2,J,G1,G2).\n"
+    )
+    text = compile_macros(base_file, str(spec)).text()
+    pattern = r"changeAngle_release__ok_1\(L1,L2,J,G1,G2,A1,A2,([^,]+),([^,]+),([^,]+),([^,]+),T\)"
+    renamed, count = re.subn(pattern, r"rot_ok(\1,\2,\3,\4,T)", text)
+    assert count >= 5 and "__ok_" not in renamed
+
+    def proof_of(name: str, body: str) -> tuple[list[str], list[str]]:
+        out = tmp_path / name
+        out.write_text(body)
+        macro = load_domain([str(out)])
+        base = load_domain([base_file])
+        directives = macro_directives(parse_program([str(out)]))
+        actions = {a.name: a.arity for a in macro.actions}
+        base_actions = {a.name: a.arity for a in base.actions}
+        maps = macro_maps(base, base_actions, actions, directives, None, macro)
+        proof = prove(base, macro, maps, []).of("changeAngle_release")
+        assert proof is not None
+        return [d.text for d in proof.differences], list(proof.notes)
+
+    composed, _ = proof_of("composed.lp", text)
+    same, notes = proof_of("same.lp", renamed)
+    assert same == composed and any("helper rot_ok/5 read as" in n for n in notes), notes
+    other, notes = proof_of("other.lp", renamed.replace("A1 < A2.", "A1 < A2, A1 > 0."))
+    assert not any("read as" in n for n in notes)
+    assert any("rot_ok" in t for t in other) and set(composed) < set(other)

@@ -15,7 +15,7 @@ from macrogen.check.match import Item, lit_vars, match_scope, rename_lit
 from macrogen.check.sides import Side, Unit
 from macrogen.model import Atom, BodyLit, Lit
 
-__all__ = ["Comparison", "Found", "compare_sides"]
+__all__ = ["Comparison", "Found", "compare_sides", "unit_equal"]
 
 KINDS = {
     "static": "static condition",
@@ -149,7 +149,7 @@ def _readable(v: str, sigma: dict[str, str], taken: set[str]) -> str:
     return f"M_{v}" if v in taken else v
 
 
-def _unit_equal(m: Unit, t: Unit, fixed: frozenset[str], rules: str) -> str | None:
+def unit_equal(m: Unit, t: Unit, fixed: frozenset[str], rules: str) -> str | None:
     """``None`` when the units differ, else a note (empty, or how they are equal)."""
     if m.kind != t.kind or (len(m.items) == 0 and len(t.items) != 0):
         return None
@@ -165,7 +165,7 @@ def _units(
         for j, t in enumerate(theirs):
             if j in used:
                 continue
-            note = _unit_equal(m, t, fixed, rules)
+            note = unit_equal(m, t, fixed, rules)
             if note is not None:
                 used.add(j)
                 if note:

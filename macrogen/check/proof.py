@@ -26,9 +26,10 @@ from typing import Any
 
 from macrogen.check.compare import KINDS, Found, compare_sides
 from macrogen.check.entail import static_rules
+from macrogen.check.helpers import match_helpers
 from macrogen.check.macromaps import MacroMap
 from macrogen.check.match import rename_lit
-from macrogen.check.sides import side_of
+from macrogen.check.sides import Side, side_of
 from macrogen.errors import MacrogenError, SourceLocation
 from macrogen.model import (
     NOT,
@@ -344,11 +345,16 @@ def prove_macro(
     timed = timed | {(s.name, s.arity) for s in comp.aux}
     composed = _own_term(comp.macro.schema, m.params)
     theirs = side_of(composed, timed, _Origins(base, m.steps), comp.rules)
-    ours = side_of(_onto(mine, m.params), timed, lambda _t, _b: "")
-    found = compare_sides(ours, theirs, frozenset({*m.params, "T"}), rules)
+    fixed = frozenset({*m.params, "T"})
+
+    def side(a: ActionSchema) -> Side:
+        return side_of(a, timed, lambda _t, _b: "")
+
+    helpers = match_helpers(_onto(mine, m.params), base, macro, theirs, side, fixed, rules)
+    found = compare_sides(side(helpers.schema), theirs, fixed, rules)
     diffs = tuple(_difference(f, "the macro", "the composition") for f in found.found)
     status = ProofStatus.NOT_PROVED if diffs else ProofStatus.PROVED
-    return MacroProof(m.name, "macro", status, diffs, tuple(found.notes))
+    return MacroProof(m.name, "macro", status, diffs, (*helpers.notes, *found.notes))
 
 
 def prove_kept(
