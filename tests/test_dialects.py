@@ -553,3 +553,30 @@ def test_a_spec_with_term_arguments_reads_back_what_it_prints(
     for s, (_, args) in zip(back, steps, strict=True):
         assert not {v for t in s.args for v in term_vars(t)} - {"_"}
         assert list(s.args) == [subst_term(a, binding) for a in args]
+
+
+# ---------------------------------------------------------------------------------------------
+# inertia written as a choice rule (the Potassco guide's style): refused at the choice rule,
+# saying what it is, not read as an action chosen at the wrong step
+
+
+CHOICE_INERTIA = str(DATA / "guide" / "choice_inertia.lp")
+
+
+def test_inertia_as_a_choice_rule_is_refused_at_its_place(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    with pytest.raises(ClassificationError) as err:
+        load_domain(CHOICE_INERTIA)
+    assert str(err.value.location).endswith("choice_inertia.lp:10:1")
+    assert "inertia written as a choice rule ({ on(B,X,T) } :- on(B,X,T-1)" in err.value.message
+    inst = str(DATA / "guide" / "choice_inertia_inst.lp")
+    assert main(["plan", CHOICE_INERTIA, inst]) == 2
+    out = capsys.readouterr()
+    assert out.err.count("\n") == 1 and "choice_inertia.lp:10:1: inertia" in out.err
+    # the encoding itself is fine: clingo plans it (horizon 2 is its optimum)
+    ctl = clingo.Control(["-c", "horizon=2"])
+    ctl.load(CHOICE_INERTIA)
+    ctl.load(inst)
+    ctl.ground([("base", [])])
+    assert ctl.solve().satisfiable

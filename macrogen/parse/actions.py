@@ -7,8 +7,22 @@ effects and deletes are read by :mod:`macrogen.parse.effects`.
 
 from __future__ import annotations
 
-from macrogen.errors import ClassificationError
-from macrogen.model import POS, ActionSchema, Atom, BodyLit, Choice, Cmp, CondLit, Lit, Role, Var
+from macrogen.errors import ClassificationError, SourceLocation
+from macrogen.model import (
+    POS,
+    ActionSchema,
+    Atom,
+    BodyLit,
+    Choice,
+    Cmp,
+    CondLit,
+    Lit,
+    Role,
+    Rule,
+    Var,
+    plus,
+    simplify,
+)
 from macrogen.parse.reading import Reading, Rul
 from macrogen.parse.rules import head_text
 from macrogen.timing import Key, key
@@ -43,6 +57,8 @@ def action_schema(rd: Reading, k: Key) -> ActionSchema:
     r, element = choices[0]
     head = element.lit.atom
     if rd.offset(head) != 0:
+        if inertia_choice(r.rule, rd.tm.positions) is not None:
+            raise inertia_error(r.rule, rd.parsed.statements[r.index].text, r.location)
         raise ClassificationError(
             f"the action {head} is chosen at another step than the state its choice rule "
             "reads: macrogen reads an action at T from the state at T, with its effects "
@@ -91,6 +107,40 @@ def action_schema(rd: Reading, k: Key) -> ActionSchema:
         pre_other=tuple(other),
         choice_upper=r.rule.head.upper,
         time_guard=tuple(guard),
+    )
+
+
+def inertia_choice(rule: Rule, positions: dict[Key, int]) -> Atom | None:
+    """The atom of the step before that ``rule`` keeps, when ``rule`` is inertia written as
+    a choice rule (``{ f(X,T) } :- f(X,T-1), ..``: the fluent kept or dropped freely); time
+    arguments at ``positions``."""
+    head = rule.head
+    if not isinstance(head, Choice) or len(head.elements) != 1 or head.elements[0].condition:
+        return None
+    h = head.elements[0].lit.atom
+    i = positions.get(key(h))
+    if i is None:
+        return None
+    for b in rule.body:
+        if not (isinstance(b, Lit) and b.sign == POS and key(b.atom) == key(h)):
+            continue
+        a = b.atom
+        same = a.args[:i] + a.args[i + 1 :] == h.args[:i] + h.args[i + 1 :]
+        if same and simplify(plus(a.args[i], 1)) == simplify(h.args[i]):
+            return a
+    return None
+
+
+def inertia_error(rule: Rule, text: str, location: SourceLocation) -> ClassificationError:
+    """The refusal of inertia written as a choice rule (see :func:`inertia_choice`)."""
+    assert isinstance(rule.head, Choice)
+    h = rule.head.elements[0].lit.atom
+    return ClassificationError(
+        f"inertia written as a choice rule ({' '.join(text.split())}) is not read: the "
+        f"choice may drop {h.pred}/{len(h.args)} in any step, and macrogen does not show that "
+        "the effects and constraints pin it; write the frame axiom as a rule that keeps it "
+        "unless an action changes it",
+        location,
     )
 
 

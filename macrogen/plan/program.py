@@ -90,8 +90,20 @@ def load_program(
             "time step",
             SourceLocation(enc[0]),
         )
+    _refuse_choice_inertia(parsed, tm.positions, enc)
     actions = {k: tm.positions[k] for k in tm.actions}
     return Program(encoding_files, inst, parsed, tm, actions, convention, original, macros)
+
+
+def _refuse_choice_inertia(parsed: Parsed, positions: dict[Key, int], enc: list[str]) -> None:
+    """Inertia written as a choice rule would be planned as an action of its own: refused,
+    as the parser does (a plan of that reading is not a plan of the encoding)."""
+    from macrogen.parse.actions import inertia_choice, inertia_error
+
+    for s in parsed.statements:
+        if s.rule is not None and s.location.file in enc:
+            if inertia_choice(s.rule, positions) is not None:
+                raise inertia_error(s.rule, s.text, s.location)
 
 
 def _paths(p: str | Path | Sequence[str | Path]) -> list[str]:
