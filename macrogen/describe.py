@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from macrogen.cases import cases, shared_parts
 from macrogen.model import (
     ActionSchema,
     Agg,
@@ -86,16 +87,16 @@ def _body(b: BodyLit, domain: Domain) -> str:
     return str(_inner(b, domain))
 
 
-def _untimed_rule(rule: Rule, domain: Domain, action: ActionSchema) -> str:
+def _untimed_rule(rule: Rule, domain: Domain, action: Atom) -> str:
     """A registry or helper rule with the action atom back in and time arguments left out."""
     head = rule.head
     text_head = str(_strip_time(head, domain)) if isinstance(head, Atom) else ""
-    body = [str(_atom_of(action)), *(_body(b, domain) for b in rule.body)]
+    body = [str(action), *(_body(b, domain) for b in rule.body)]
     return f"{text_head} :- {', '.join(body)}."
 
 
-def _constraint(c: LocalConstraint, domain: Domain, a: ActionSchema) -> dict[str, Any]:
-    body = ", ".join([str(_atom_of(a)), *(str(_inner(b, domain)) for b in c.body)])
+def _constraint(c: LocalConstraint, domain: Domain, a: Atom) -> dict[str, Any]:
+    body = ", ".join([str(a), *(str(_inner(b, domain)) for b in c.body)])
     return {
         "constraint": f":- {body}.",
         "helpers": [_untimed_rule(h, domain, a) for h in c.helpers],
@@ -103,8 +104,21 @@ def _constraint(c: LocalConstraint, domain: Domain, a: ActionSchema) -> dict[str
     }
 
 
-def action_json(a: ActionSchema, domain: Domain) -> dict[str, Any]:
-    """One action as ``macrogen parse --json`` writes it (docs/encoding-conventions.md)."""
+def action_json(a: ActionSchema, domain: Domain, head: Atom | None = None) -> dict[str, Any]:
+    """One action as ``macrogen parse --json`` writes it (docs/encoding-conventions.md);
+    ``head`` is a case's (``occurs(move(X,Y))``), else the action's own atom. A generic
+    action over reified terms has its ``cases`` too, each an action of its own."""
+    atom = head or _atom_of(a)
+    out = _schema_json(a, domain, atom)
+    split = cases(a) if head is None else []
+    if split:  # only generic actions have the key: other actions' JSON stays as it was
+        out["cases"] = [
+            {"case": str(c.head), **_schema_json(c.schema, domain, c.head)} for c in split
+        ]
+    return out
+
+
+def _schema_json(a: ActionSchema, domain: Domain, atom: Atom) -> dict[str, Any]:
     return {
         "name": a.name,
         "params": list(a.params),
@@ -115,8 +129,8 @@ def action_json(a: ActionSchema, domain: Domain) -> dict[str, Any]:
         "add": _effects(a.add, domain),
         "del": _effects(a.delete, domain),
         "conditional": _effects(a.conditional, domain),
-        "constraints": [_constraint(c, domain, a) for c in a.constraints],
-        "registry": [_untimed_rule(r, domain, a) for r in a.registry],
+        "constraints": [_constraint(c, domain, atom) for c in a.constraints],
+        "registry": [_untimed_rule(r, domain, atom) for r in a.registry],
         "steps": [str(g) for g in a.time_guard],
         "location": str(a.location) if a.location else None,
     }
@@ -153,8 +167,20 @@ def domain_json(domain: Domain) -> dict[str, Any]:
 
 
 def action_text(a: ActionSchema, domain: Domain) -> str:
-    data = action_json(a, domain)
-    lines = [f"{a}    {data['location'] or ''}".rstrip()]
+    """One action's table; a generic action over reified terms as one table per case."""
+    split = cases(a)
+    if not split:
+        return _table(a, domain, _atom_of(a))
+    tables = [_table(c.schema, domain, c.head) for c in split]
+    generic = [str(_atom_of(a)), *(str(s) for s in a.static)]
+    rest = "the parts that name no case" if shared_parts(a) else "nothing"
+    tables.append(f"{generic[0]} of any other term ({', '.join(generic[1:])}): {rest}")
+    return "\n\n".join(tables)
+
+
+def _table(a: ActionSchema, domain: Domain, head: Atom) -> str:
+    data = action_json(a, domain, head)
+    lines = [f"{head}    {data['location'] or ''}".rstrip()]
     rows = [
         ("static", data["static"]),
         ("pre", data["pre"]),

@@ -580,3 +580,55 @@ def test_inertia_as_a_choice_rule_is_refused_at_its_place(
     ctl.load(inst)
     ctl.ground([("base", [])])
     assert ctl.solve().satisfiable
+
+
+# ---------------------------------------------------------------------------------------------
+# macrogen parse over reified actions: one table per function symbol, the same in JSON
+
+PAINTED = """\
+#const n = 2.
+time(1..n).
+action(move(X,Y)) :- block(X), location(Y), X != Y.
+action(paint(X,C)) :- block(X), colour(C).
+{ occurs(A,T) : action(A) } 1 :- time(T).
+:- occurs(move(X,Y),T), holds(on(Z,X),T-1).
+holds(on(X,Y),T) :- occurs(move(X,Y),T).
+del(on(X,Z),T) :- occurs(move(X,Y),T), holds(on(X,Z),T-1).
+holds(colour(B,C),T) :- occurs(paint(B,C),T).
+del(colour(B,D),T) :- occurs(paint(B,C),T), holds(colour(B,D),T-1), D != C.
+holds(F,T) :- holds(F,T-1), not del(F,T), time(T).
+"""
+
+
+def test_parse_prints_one_schema_per_case_of_a_reified_action(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import json
+
+    enc = tmp_path / "painted.lp"
+    enc.write_text(PAINTED)
+    assert main(["parse", str(enc)]) == 0
+    text = capsys.readouterr().out
+    heads = [ln.split()[0] for ln in text.splitlines() if ln.startswith("occurs(")]
+    assert heads[:2] == ["occurs(move(X,Y))", "occurs(paint(B,C))"]
+    assert "A = move" not in text and "A = paint" not in text
+    assert "occurs(A) of any other term (action(A)): nothing" in text
+    assert main(["parse", str(enc), "--json"]) == 0
+    (occurs,) = json.loads(capsys.readouterr().out)["actions"]
+    assert occurs["params"] == ["A"]  # the generic action as before, its cases beside it
+    cases = {c["case"]: c for c in occurs["cases"]}
+    assert list(cases) == heads[:2]
+    move, paint = cases["occurs(move(X,Y))"], cases["occurs(paint(B,C))"]
+    assert move["params"] == ["X", "Y"] and paint["params"] == ["B", "C"]
+    assert move["static"] == ["action(move(X,Y))"]
+    assert (move["add"], move["del"]) == (["holds(on(X,Y))"], ["holds(on(X,Z)) : holds(on(X,Z))"])
+    assert [c["constraint"] for c in move["constraints"]] == [
+        ":- occurs(move(X,Y)), holds(on(Z,X))."
+    ]
+    assert paint["add"] == ["holds(colour(B,C))"] and paint["constraints"] == []
+    assert paint["del"] == ["holds(colour(B,D)) : holds(colour(B,D)), D != C"]
+    # each case's table in the text is its JSON
+    assert "  add        holds(colour(B,C))" in text
+    # an action with no cases keeps the JSON it had: no "cases" key
+    assert main(["parse", GRIPPER, "--json"]) == 0
+    assert all("cases" not in a for a in json.loads(capsys.readouterr().out)["actions"])
