@@ -220,7 +220,31 @@ def _readable(h: Signature, schema: ActionSchema, base: Domain, macro: Domain) -
     choice = (*schema.static, *schema.pre_other, *map(Lit, (*schema.pre, *schema.pre_neg)))
     if any(a.pred == h.name for b in choice for a in _body_atoms(b)):
         return False
-    return all(s.rule is None or _guarded(s.rule, h, macro) for s in macro.statements)
+    if not all(s.rule is None or _guarded(s.rule, h, macro) for s in macro.statements):
+        return False
+    return _defined_here(h, schema, macro)
+
+
+def _defined_here(h: Signature, schema: ActionSchema, macro: Domain) -> bool:
+    """Every rule of the encoding that derives ``h`` from the macro's atom is one of the
+    schema's (the rewrite sees them all)."""
+    theirs = 0
+    for s in macro.statements:
+        for r in (s.rule, *s.extra) if s.rule is not None else ():
+            head = r.head
+            if isinstance(head, Atom) and head.signature == h:
+                named = any(
+                    isinstance(b, Lit) and b.sign == POS and b.atom.pred == schema.name
+                    for b in r.body
+                )
+                theirs += named
+    helpers = [x for c in schema.constraints for x in c.helpers]
+    ours = {
+        str(r)
+        for r in (*helpers, *schema.registry)
+        if isinstance(r.head, Atom) and r.head.signature == h
+    }
+    return theirs == len(ours)
 
 
 # ---------------------------------------------------------------------------------------------
