@@ -10,7 +10,7 @@ from pathlib import Path
 from macrogen.asp import PASSING_KINDS, Parsed, check_safety, parse_program
 from macrogen.errors import InputError, SourceLocation
 from macrogen.fileio import read_text
-from macrogen.model import Expansion
+from macrogen.model import Atom, Expansion
 from macrogen.parse.dialects import Back, Convention, normalize
 from macrogen.timing import Key, TimeModel, analyse
 
@@ -100,9 +100,16 @@ def _refuse_choice_inertia(parsed: Parsed, positions: dict[Key, int], enc: list[
     as the parser does (a plan of that reading is not a plan of the encoding)."""
     from macrogen.parse.actions import inertia_choice, inertia_error
 
+    derived = {
+        (s.rule.head.pred, len(s.rule.head.args))
+        for s in parsed.statements
+        if s.rule is not None and isinstance(s.rule.head, Atom)
+    }
     for s in parsed.statements:
         if s.rule is not None and s.location.file in enc:
-            if inertia_choice(s.rule, positions) is not None:
+            kept = inertia_choice(s.rule, positions)
+            # a fluent that rules also derive: an action is never an effect's head
+            if kept is not None and (kept.pred, len(kept.args)) in derived:
                 raise inertia_error(s.rule, s.text, s.location)
 
 
