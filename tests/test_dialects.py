@@ -556,30 +556,121 @@ def test_a_spec_with_term_arguments_reads_back_what_it_prints(
 
 
 # ---------------------------------------------------------------------------------------------
-# inertia written as a choice rule (the Potassco guide's style): refused at the choice rule,
-# saying what it is, not read as an action chosen at the wrong step
+# inertia written as a choice rule (the Potassco guide's style), pinned by "exactly one place
+# per block at every step": read as its frame axiom; the variants that are not, refused
 
 
 CHOICE_INERTIA = str(DATA / "guide" / "choice_inertia.lp")
+CHOICE_INST = str(DATA / "guide" / "choice_inertia_inst.lp")
 
 
-def test_inertia_as_a_choice_rule_is_refused_at_its_place(
-    capsys: pytest.CaptureFixture[str],
+def _clingo_optimum(encoding: str, instance: str, most: int = 10) -> int | None:
+    """The least horizon at which clingo finds a model of the encoding as written."""
+    for h in range(most + 1):
+        ctl = clingo.Control(["-c", f"horizon={h}"])
+        ctl.load(encoding)
+        ctl.load(instance)
+        ctl.ground([("base", [])])
+        if ctl.solve().satisfiable:
+            return h
+    return None
+
+
+def test_inertia_as_a_choice_rule_reads_as_its_frame_axiom() -> None:
+    domain = load_domain(CHOICE_INERTIA)
+    assert "inertia" in str(domain.convention) and "shift" in str(domain.convention)
+    assert _schemas(CHOICE_INERTIA) == {"move": ([], ["on(_,B)"], ["on(B,X)"], ["on(B,_)"])}
+    (move,) = domain.actions
+    assert sorted(map(str, move.static)) == ["block(B)", "place(X)"]
+
+
+TOWERS = [
+    # (blocks, initial state, goal): own small instances
+    ("a;b;c", "on(a,table,0). on(b,a,0). on(c,table,0).", "goal(a,b). goal(b,c). goal(c,table)."),
+    ("a;b;c", "on(a,b,0). on(b,c,0). on(c,table,0).", "goal(c,b). goal(b,a). goal(a,table)."),
+    ("a;b;c;d", "on(a,table,0). on(b,table,0). on(c,a,0). on(d,c,0).", "goal(a,b). goal(b,c)."),
+    ("a;b", "on(a,table,0). on(b,table,0).", "goal(a,table). goal(b,table)."),
+]
+
+
+@pytest.mark.parametrize(("blocks", "init", "goal"), TOWERS)
+def test_inertia_as_a_choice_rule_plans_at_clingos_optimum(
+    tmp_path: Path, blocks: str, init: str, goal: str
 ) -> None:
+    inst = tmp_path / "inst.lp"
+    inst.write_text(f"#const horizon=8.\nblock({blocks}). place({blocks};table).\n{init}\n{goal}\n")
+    want = _clingo_optimum(CHOICE_INERTIA, str(inst), 8)
+    result = plan(CHOICE_INERTIA, str(inst), timeout=120)
+    assert want is not None and result.solved and result.optimal
+    assert result.length == want  # the plan is replayed on the encoding as written, too
+
+
+def test_a_macro_over_choice_inertia_composes_plans_and_checks(tmp_path: Path) -> None:
+    spec = tmp_path / "hop.macros"
+    spec.write_text("macro hop(B,X,Y) = move(B,X) ; move(B,Y).\n")
+    out = tmp_path / "hop.lp"
+    text = compile_macros(CHOICE_INERTIA, str(spec)).text()
+    assert "{ on(B,X,T) } :- on(B,X,T-1), time(T), T > 0." in text  # the user's own rule
+    out.write_text(text)
+    result = plan(str(out), CHOICE_INST, timeout=120)
+    assert result.solved and result.stats["expansion_replayed"] is True
+    assert len(result.expanded) == _clingo_optimum(CHOICE_INERTIA, CHOICE_INST)
+    assert check(CHOICE_INERTIA, str(out), [CHOICE_INST], depth=2).exit_status in (0, 4)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "line", "why"),
+    [
+        # the pin does not hold at time 0
+        (
+            ":- block(B), time(T), not 1",
+            ":- block(B), time(T), T > 0, not 1",
+            12,
+            "the constraint that pins on/3 must hold at every step",
+        ),
+        # no pin at all: the choice may drop a block's place
+        (":- block(B), time(T), not 1 { on(B,X,T) : place(X) } 1.\n", "", 11, "no constraint pins"),
+        # the choice reads more than the atom it keeps
+        (
+            "{ on(B,X,T) } :- on(B,X,T-1), time(T), T > 0.",
+            "{ on(B,X,T) } :- on(B,X,T-1), time(T), T > 0, block(X).",
+            11,
+            "must read only the atom it keeps",
+        ),
+        # an effect whose key the pin may not cover
+        (
+            "on(B,X,T) :- move(B,X,T).",
+            "on(B,X,T) :- move(B,X,T).\non(X,B,T) :- move(B,X,T), place(X).",
+            10,
+            "is not stated by it or by its action's choice rule",
+        ),
+    ],
+)
+def test_choice_inertia_that_is_not_a_frame_axiom_is_refused_at_its_place(
+    tmp_path: Path, old: str, new: str, line: int, why: str
+) -> None:
+    text = Path(CHOICE_INERTIA).read_text()
+    assert old in text
+    enc = tmp_path / "enc.lp"
+    enc.write_text(text.replace(old, new))
     with pytest.raises(ClassificationError) as err:
-        load_domain(CHOICE_INERTIA)
-    assert str(err.value.location).endswith("choice_inertia.lp:10:1")
-    assert "inertia written as a choice rule ({ on(B,X,T) } :- on(B,X,T-1)" in err.value.message
-    inst = str(DATA / "guide" / "choice_inertia_inst.lp")
-    assert main(["plan", CHOICE_INERTIA, inst]) == 2
-    out = capsys.readouterr()
-    assert out.err.count("\n") == 1 and "choice_inertia.lp:10:1: inertia" in out.err
-    # the encoding itself is fine: clingo plans it (horizon 2 is its optimum)
-    ctl = clingo.Control(["-c", "horizon=2"])
-    ctl.load(CHOICE_INERTIA)
-    ctl.load(inst)
-    ctl.ground([("base", [])])
-    assert ctl.solve().satisfiable
+        load_domain(str(enc))
+    assert err.value.location is not None and err.value.location.line >= line
+    assert why in err.value.message, err.value.message
+    assert main(["plan", str(enc), CHOICE_INST]) == 2
+
+
+def test_an_initial_atom_the_pin_does_not_cover_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    inst = tmp_path / "inst.lp"
+    inst.write_text(Path(CHOICE_INST).read_text() + "on(table,a,0).\n")
+    assert main(["plan", CHOICE_INERTIA, str(inst)]) == 2
+    err = capsys.readouterr().err
+    assert "whose key the constraint that pins it does not cover (block(K0))" in err
+    # without the inertia dialect, the choice rule is refused as before
+    assert main(["plan", CHOICE_INERTIA, CHOICE_INST, "--dialect", "shift"]) == 2
+    assert "inertia written as a choice rule" in capsys.readouterr().err
 
 
 # ---------------------------------------------------------------------------------------------

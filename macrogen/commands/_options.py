@@ -102,5 +102,5 @@ def add_dialect_option(p: argparse.ArgumentParser) -> None:
         default="auto",
         metavar="NAMES",
         help="the conventions to read the encoding in: auto (found from the program), "
-        "internal (none), or a comma list of incmode, timearg, horizon, shift, samestep",
+        "internal (none), or a comma list of incmode, timearg, horizon, shift, samestep, inertia",
     )

@@ -92,7 +92,37 @@ def load_program(
         )
     _refuse_choice_inertia(parsed, tm.positions, enc)
     actions = {k: tm.positions[k] for k in tm.actions}
-    return Program(encoding_files, inst, parsed, tm, actions, convention, original, macros)
+    program = Program(encoding_files, inst, parsed, tm, actions, convention, original, macros)
+    if convention.pinned and inst:
+        _check_pinned(program)
+    return program
+
+
+def _check_pinned(program: Program) -> None:
+    """Inertia read from a choice rule (dialect ``inertia``) holds for the keys its pin
+    covers: an initial atom of another key, which the choice could drop, is refused."""
+    from macrogen.asp.solving import Deadline, Messages, control, ground
+
+    text, _ = internal_text(program.parsed)
+    pinned = program.convention.pinned
+    extra = [r for p in pinned for r in p.unpinned_rules(0)]
+    messages = Messages()
+    ctl = control(["-c", f"{program.horizon}=0"], messages)
+    ctl.add("base", [], text + "\n".join(extra) + "\n")
+    ground(ctl, [("base", [])], Deadline(None), messages)
+    found = [a for a in ctl.symbolic_atoms if a.symbol.name == "chk__unpinned"]
+    if found:
+        p = pinned[0]
+        raise InputError(
+            f"the initial state has an atom of {p.fluent[0]}/{p.fluent[1]} whose key the "
+            f"constraint that pins it does not cover ({', '.join(map(str, p.domain))})".replace(
+                "CHK_KEY_", "K"
+            )
+            + ": "
+            f"its inertia, the choice rule at {p.location}, could drop it, and macrogen reads "
+            "that choice as a frame axiom only where the pin holds",
+            SourceLocation(program.instance_files[0]),
+        )
 
 
 def _refuse_choice_inertia(parsed: Parsed, positions: dict[Key, int], enc: list[str]) -> None:

@@ -20,6 +20,8 @@ written back, applied in this order (see each module):
 ``shift``          the action at ``t`` reads ``t-1`` and writes ``t``
 ``samestep``       effects written at the action's own step (``free(G,T) :- release(..,T)``),
                    read for what they mean under one action per step
+``inertia``        inertia written as a choice rule, pinned by a constraint (read first, in
+                   the user's own time convention, as the frame axiom it is)
 =================  ===========================================================================
 
 ``names`` restricts the dialects tried (the command line's ``--dialect``); what no dialect
@@ -34,7 +36,7 @@ from dataclasses import dataclass, field
 from macrogen.asp import Parsed
 from macrogen.errors import ClassificationError, InputError, SourceLocation
 from macrogen.model import Domain
-from macrogen.parse.dialects import horizon, samestep, shift, timearg
+from macrogen.parse.dialects import horizon, inertia, samestep, shift, timearg
 from macrogen.parse.dialects.back import Back
 from macrogen.parse.dialects.incmode import MultiShot, is_multishot, to_one_shot
 from macrogen.timing import TimeModel
@@ -42,7 +44,7 @@ from macrogen.timing import analyse as analyse_time
 
 __all__ = ["DIALECTS", "Back", "Convention", "MultiShot", "apply", "normalize", "writer_for"]
 
-DIALECTS = ("incmode", "timearg", "horizon", "shift", "samestep")
+DIALECTS = ("incmode", "timearg", "horizon", "shift", "samestep", "inertia")
 
 
 @dataclass(frozen=True)
@@ -64,6 +66,8 @@ class Convention:
     shifted: tuple[tuple[str, int], ...] = ()
     # the user's actions take the time step first (macros are written so too)
     actions_time_first: bool = False
+    # fluents whose inertia is a choice rule, read as their frame axioms
+    pinned: tuple[inertia.Pinned, ...] = ()
     notes: tuple[str, ...] = field(default=(), compare=False)
 
     @property
@@ -80,6 +84,8 @@ class Convention:
             out.append("shift")
         if self.same_step:
             out.append("samestep")
+        if self.pinned:
+            out.append("inertia")
         return tuple(out)
 
     def __str__(self) -> str:
@@ -107,6 +113,11 @@ def normalize(
             )
         parsed, multishot = to_one_shot(parsed)
     tm = find(parsed)
+    pinned: tuple[inertia.Pinned, ...] = ()
+    if "inertia" in allowed:
+        parsed, pinned = inertia.read_choice_inertia(parsed, tm)
+        if pinned:
+            tm = find(parsed)
     moved: timearg.Moved = ()
     if "timearg" in allowed:
         moved = timearg.moved_predicates(tm)
@@ -140,6 +151,7 @@ def normalize(
         time_facts=facts,
         shifted=shifted,
         actions_time_first=bool(tm.actions) and all((n, a, 0) in moved for n, a in tm.actions),
+        pinned=pinned,
     )
     return parsed, convention
 

@@ -1,6 +1,7 @@
 % Blocks world with inertia written as a choice rule (own encoding, written for macrogen's
 % tests in the style of the Potassco guide): a block may keep its place from the step before,
-% a move forces its new place, and 'exactly one place per block' pins the rest.
+% a move forces its new place, and 'exactly one place per block' at every step pins the rest.
+% The action at t reads t-1; the horizon is the instance's #const.
 time(0..horizon).
 { move(B,X,T) : block(B), place(X) } 1 :- time(T), T > 0.
 :- move(B,X,T), on(_,B,T-1).
@@ -8,6 +9,5 @@ time(0..horizon).
 :- move(B,B,T).
 on(B,X,T) :- move(B,X,T).
 { on(B,X,T) } :- on(B,X,T-1), time(T), T > 0.
-:- move(B,X,T), on(B,Y,T), X != Y.
-:- block(B), time(T), T > 0, not 1 { on(B,X,T) : place(X) } 1.
+:- block(B), time(T), not 1 { on(B,X,T) : place(X) } 1.
 :- goal(B,X), not on(B,X,horizon).

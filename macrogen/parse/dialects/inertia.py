@@ -1,0 +1,388 @@
+"""Inertia written as a choice rule (the Potassco guide's style), read as a frame axiom.
+
+::
+
+    { on(B,X,T) } :- on(B,X,T-1), time(T).                    % may keep what held
+    on(B,X,T) :- move(B,X,T).                                 % an effect forces the new place
+    :- block(B), time(T), not 1 { on(B,X,T) : place(X) } 1.   % exactly one place per block
+
+The choice may keep a fluent that held the step before, and nothing else; the constraint (the
+*pin*) says that each key (``B``) has exactly one value (``X``) at every step. From a state
+where the pin holds, a key that no effect changes must keep its one value, and a key that an
+effect gives a new value must drop the old one: the frame axiom
+``on(B,X,T) :- on(B,X,T-1), time(T), not on__moved(B,T).`` with ``on__moved(B,T) :-
+move(B,X,T).`` for each effect. The rewrite writes exactly that (in the user's own time
+convention, before the other dialects), and keeps the pin. It is read so only when:
+
+- the choice rule has one element, no condition, and reads only the kept atom and the time
+  scaffolding (the time predicate, comparisons of the time variable);
+- one constraint pins the fluent: ``not 1 { f(K,V,T) : .. } 1`` or ``#count{ V : f(K,V,T) }
+  != 1``, its other literals static atoms and the time predicate only (no comparison: it holds
+  at every step, time 0 included, so every state the instance starts from satisfies it);
+- every other rule for the fluent is an effect (it names an action) or holds at a constant
+  time (the initial state), and every effect's key satisfies the pin's static atoms where its
+  action's choice rule or the effect itself says so literally.
+
+Otherwise it is refused with its place and the condition that fails. What the pin's domain
+does not cover (an initial atom of a key outside it, which the choice could drop) is the one
+thing read on trust from the instance: ``pinned`` names the pin's atoms so that a caller with
+the instance can test it (:func:`unpinned_rule`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from macrogen.asp import Parsed, SourceStatement
+from macrogen.errors import ClassificationError, SourceLocation
+from macrogen.model import (
+    NOT,
+    POS,
+    Agg,
+    AggElem,
+    Atom,
+    BodyLit,
+    Choice,
+    Cmp,
+    CondLit,
+    Lit,
+    Num,
+    Rule,
+    Term,
+    Var,
+    plus,
+    simplify,
+    term_vars,
+)
+from macrogen.parse.dialects.common import with_rule, without_statements
+from macrogen.timing import Key, TimeModel, key
+
+__all__ = ["Pinned", "read_choice_inertia"]
+
+
+@dataclass(frozen=True)
+class Pinned:
+    """A fluent whose inertia was a choice rule: its key positions, the pin's static atoms
+    over the key (its variables ``CHK_KEY_j`` for position ``j``) and where the choice is."""
+
+    fluent: Key
+    keys: tuple[int, ...]
+    domain: tuple[Atom, ...]
+    location: str
+
+    def unpinned_rules(self, time: int) -> list[str]:
+        """Rules that derive ``chk__unpinned`` from an atom of the fluent at ``time`` (time
+        last, as in the internal form) whose key the pin does not cover."""
+        args = [f"{_KEY}_{j}" if j in self.keys else "_" for j in range(self.fluent[1] - 1)]
+        atom = f"{self.fluent[0]}({','.join([*args, str(time)])})"
+        return [f"chk__unpinned :- {atom}, not {d}." for d in self.domain]
+
+
+def _kept(rule: Rule, positions: dict[Key, int]) -> tuple[Atom, Atom] | None:
+    """(head, kept atom) when ``rule`` is ``{ f(X,t) } :- f(X,t-1), ..``."""
+    head = rule.head
+    if not isinstance(head, Choice) or len(head.elements) != 1:
+        return None
+    h = head.elements[0].lit.atom
+    i = positions.get(key(h))
+    if i is None:
+        return None
+    for b in rule.body:
+        if isinstance(b, Lit) and b.sign == POS and key(b.atom) == key(h):
+            a = b.atom
+            same = a.args[:i] + a.args[i + 1 :] == h.args[:i] + h.args[i + 1 :]
+            if same and simplify(plus(a.args[i], 1)) == simplify(h.args[i]):
+                return h, a
+    return None
+
+
+def _scaffolding(b: BodyLit, tm: TimeModel, var: str) -> bool:
+    if isinstance(b, Lit) and b.sign == POS and b.atom.pred == tm.time_pred:
+        return True
+    if isinstance(b, Cmp):
+        names = {*term_vars(b.left), *term_vars(b.right)}
+        return names <= {var}
+    return False
+
+
+def _pin_aggregate(b: BodyLit, f: Key, i: int) -> tuple[Atom, tuple[BodyLit, ...]] | None:
+    """The atom of ``f`` that ``b`` says exactly one of, and its element's conditions."""
+    if not isinstance(b, Agg) or len(b.elements) != 1:
+        return None
+    one = (Num(1), "<=") == b.left and ("<=", Num(1)) == b.right and b.sign == NOT
+    neq = b.left == (Num(1), "!=") and b.right is None and b.sign == POS
+    if not (one or neq):
+        return None
+    e = b.elements[0]
+    lits: tuple[BodyLit, ...]
+    if isinstance(e, CondLit):
+        atom, lits = e.lit.atom, e.condition
+        if e.lit.sign != POS or b.function not in ("", "#count") or not one:
+            return None
+    elif isinstance(e, AggElem) and b.function == "#count":
+        found = [c for c in e.condition if isinstance(c, Lit) and key(c.atom) == f]
+        if len(found) != 1 or found[0].sign != POS:
+            return None
+        atom = found[0].atom
+        lits = tuple(c for c in e.condition if c is not found[0])
+    else:
+        return None
+    return (atom, lits) if key(atom) == f else None
+
+
+@dataclass
+class _Reader:
+    parsed: Parsed
+    tm: TimeModel
+
+    def fail(self, why: str, where: SourceLocation) -> ClassificationError:
+        return ClassificationError(f"inertia written as a choice rule is not read: {why}", where)
+
+    def pin(self, f: Key, where: SourceLocation) -> tuple[tuple[int, ...], list[Atom]]:
+        """The key positions of ``f`` and the pin's static atoms (over the key variables)."""
+        i = self.tm.positions[f]
+        for s in self.parsed.statements:
+            r = s.rule
+            if r is None or r.head is not None:
+                continue
+            aggs = [(b, p) for b in r.body if (p := _pin_aggregate(b, f, i)) is not None]
+            if len(aggs) != 1:
+                continue
+            agg, (atom, _) = aggs[0]
+            rest = [b for b in r.body if b is not agg]
+            time = atom.args[i]
+            if not isinstance(time, Var):
+                continue
+            statics = [
+                b
+                for b in rest
+                if isinstance(b, Lit)
+                and not self.tm.is_timed(b.atom)
+                and b.atom.pred != self.tm.time_pred
+            ]
+            timing = [b for b in rest if b not in statics]
+            ok_time = all(
+                isinstance(b, Lit) and b.sign == POS and b.atom.pred == self.tm.time_pred
+                for b in timing
+            )
+            if not ok_time or not timing or any(b.sign != POS for b in statics):
+                raise self.fail(
+                    f"the constraint that pins {f[0]}/{f[1]} must hold at every step (its "
+                    "body: static atoms, the time predicate, no comparison)",
+                    s.location,
+                )
+            outside = {v for b in rest for v in term_vars_of(b)}
+            keys = tuple(
+                j
+                for j, t in enumerate(atom.args)
+                if j != i and isinstance(t, Var) and t.name in outside
+            )
+            values = [t for j, t in enumerate(atom.args) if j != i and j not in keys]
+            if not all(isinstance(t, Var) for t in (*values, *(atom.args[j] for j in keys))):
+                raise self.fail("the pin's atom must have variables only", s.location)
+            key_vars = {str(atom.args[j]) for j in keys}
+            domain = [b.atom for b in statics if set(b.atom.vars()) & key_vars]
+            renamed = [_rename(a, {str(atom.args[j]): j for j in keys}) for a in domain]
+            return keys, renamed
+        raise self.fail(
+            f"no constraint pins {f[0]}/{f[1]} (':- k(K), time(T), not 1 {{ {f[0]}(K,V,T) : "
+            "d(V) } 1.'): the choice may drop it in any step",
+            where,
+        )
+
+
+def term_vars_of(b: BodyLit) -> set[str]:
+    return set(b.vars()) if isinstance(b, Lit | Cmp) else set()
+
+
+_KEY = "CHK_KEY"
+
+
+def _rename(a: Atom, keys: dict[str, int]) -> Atom:
+    """``a`` with the key variables named by their positions (``CHK_KEY_0``)."""
+    return Atom(
+        a.pred,
+        tuple(
+            Var(f"{_KEY}_{keys[t.name]}") if isinstance(t, Var) and t.name in keys else t
+            for t in a.args
+        ),
+    )
+
+
+def _filled(a: Atom, args: tuple[Term, ...]) -> str:
+    sub = {f"{_KEY}_{j}": t for j, t in enumerate(args)}
+    return str(Atom(a.pred, tuple(sub.get(str(t), t) for t in a.args)))
+
+
+def _chosen(parsed: Parsed, inertia: set[Key]) -> dict[Key, list[Rule]]:
+    """The actions (predicates chosen by the other choice rules) and their choice rules."""
+    out: dict[Key, list[Rule]] = {}
+    for s in parsed.statements:
+        if s.rule is not None and isinstance(s.rule.head, Choice):
+            for e in s.rule.head.elements:
+                k = key(e.lit.atom)
+                if k not in inertia:
+                    out.setdefault(k, []).append(s.rule)
+    return out
+
+
+def _said(action: Atom, rules: list[Rule]) -> set[str]:
+    """The static atoms that the choice rule of ``action`` states, in ``action``'s terms."""
+    from macrogen.walk import subst_rule
+
+    out: set[str] = set()
+    for r in rules:
+        assert isinstance(r.head, Choice)
+        for e in r.head.elements:
+            h = e.lit.atom
+            if key(h) != key(action) or not all(isinstance(t, Var) for t in h.args):
+                continue
+            sub = {
+                t.name: a for t, a in zip(h.args, action.args, strict=True) if isinstance(t, Var)
+            }
+            body = subst_rule(Rule(None, (*e.condition, *r.body)), sub).body
+            out.update(str(b.atom) for b in body if isinstance(b, Lit) and b.sign == POS)
+    return out
+
+
+def read_choice_inertia(parsed: Parsed, tm: TimeModel) -> tuple[Parsed, tuple[Pinned, ...]]:
+    """``parsed`` with each choice rule of inertia written as its frame axiom and the
+    auxiliaries of its effects (module doc); the fluents so read."""
+    found: dict[int, tuple[Atom, Atom]] = {}
+    for i, s in enumerate(parsed.statements):
+        pair = _kept(s.rule, tm.positions) if s.rule is not None else None
+        if pair is not None:
+            found[i] = pair
+    if not found:
+        return parsed, ()
+    rd = _Reader(parsed, tm)
+    fluents = {key(h): i for i, (h, _) in found.items()}
+    actions = _chosen(parsed, set(fluents))
+    pins: dict[Key, tuple[tuple[int, ...], list[Atom]]] = {}
+    for i, (h, old) in found.items():
+        s = parsed.statements[i]
+        rule = s.rule
+        assert rule is not None and isinstance(rule.head, Choice)
+        time = h.args[tm.positions[key(h)]]
+        var = next(iter(term_vars(time)), "")
+        element = rule.head.elements[0]
+        others = [b for b in rule.body if b != Lit(old)]
+        if element.condition or not all(_scaffolding(b, tm, var) for b in others):
+            raise rd.fail(
+                "its choice rule must read only the atom it keeps and the time steps",
+                s.location,
+            )
+        pins[key(h)] = rd.pin(key(h), s.location)
+    taken = _taken(parsed, tm, actions, pins)
+    out = without_statements(parsed)
+    seen = {str(s.rule) for s in parsed.statements if s.rule is not None}
+    for i, s in enumerate(parsed.statements):
+        if i in found:
+            out.statements.append(with_rule(s, _frame(s, found[i], pins, tm, taken)))
+            continue
+        out.statements.append(s)
+        aux = _moved(rd, s, pins, actions, tm, taken)
+        if aux is not None and str(aux) not in seen:
+            seen.add(str(aux))
+            out.statements.append(SourceStatement("rule", str(aux), s.location, s.program, aux))
+    pinned = tuple(
+        Pinned(k, pins[k][0], tuple(pins[k][1]), str(parsed.statements[i].location))
+        for k, i in fluents.items()
+    )
+    return out, pinned
+
+
+def _taken(
+    parsed: Parsed,
+    tm: TimeModel,
+    actions: dict[Key, list[Rule]],
+    pins: dict[Key, tuple[tuple[int, ...], list[Atom]]],
+) -> set[str]:
+    """The predicate names the auxiliaries may not take: every name of the program, except
+    an auxiliary's own name where each of its rules is the auxiliary of an effect (a macro
+    encoding macrogen wrote has them)."""
+    names = {p for p, _ in tm.positions} | {p for p, _ in actions}
+    names |= {a.pred for s in parsed.statements if s.rule for a in _heads_and_body(s.rule)}
+    for f in pins:
+        own = f"{f[0]}__moved"
+        rules = [s.rule for s in parsed.statements if s.rule and _head_pred(s.rule) == own]
+        effects = {str(s.rule.body) for s in parsed.statements if s.rule and _head_key(s.rule) == f}
+        if rules and all(str(r.body) in effects for r in rules):
+            names.discard(own)
+    return names
+
+
+def _heads_and_body(r: Rule) -> list[Atom]:
+    out = [r.head] if isinstance(r.head, Atom) else []
+    return out + [b.atom for b in r.body if isinstance(b, Lit)]
+
+
+def _head_pred(r: Rule) -> str | None:
+    return r.head.pred if isinstance(r.head, Atom) else None
+
+
+def _head_key(r: Rule) -> Key | None:
+    return key(r.head) if isinstance(r.head, Atom) else None
+
+
+def _moved_name(f: Key, taken: set[str]) -> str:
+    name = f"{f[0]}__moved"
+    while name in taken:
+        name += "_"
+    return name
+
+
+def _frame(
+    s: SourceStatement,
+    kept: tuple[Atom, Atom],
+    pins: dict[Key, tuple[tuple[int, ...], list[Atom]]],
+    tm: TimeModel,
+    taken: set[str],
+) -> Rule:
+    h, _ = kept
+    assert s.rule is not None
+    keys, _ = pins[key(h)]
+    i = tm.positions[key(h)]
+    moved = Atom(_moved_name(key(h), taken), (*(h.args[j] for j in keys), h.args[i]))
+    return Rule(h, (*s.rule.body, Lit(moved, NOT)), s.rule.location)
+
+
+def _moved(
+    rd: _Reader,
+    s: SourceStatement,
+    pins: dict[Key, tuple[tuple[int, ...], list[Atom]]],
+    actions: dict[Key, list[Rule]],
+    tm: TimeModel,
+    taken: set[str],
+) -> Rule | None:
+    """For an effect on a pinned fluent, the rule that says its key changes."""
+    r = s.rule
+    if r is None or not isinstance(r.head, Atom) or key(r.head) not in pins:
+        return None
+    h = r.head
+    i = tm.positions[key(h)]
+    if not list(term_vars(h.args[i])):
+        return None  # the initial state
+    acts = [
+        b.atom for b in r.body if isinstance(b, Lit) and b.sign == POS and key(b.atom) in actions
+    ]
+    if len(acts) != 1:
+        raise rd.fail(
+            f"this rule derives {h.pred}/{len(h.args)}, whose inertia is a choice rule, but "
+            "names no action (one): which steps change it cannot be told",
+            s.location,
+        )
+    keys, domain = pins[key(h)]
+    args = tuple(h.args[j] if j in keys else Var("_") for j in range(len(h.args)))
+    said = _said(acts[0], actions[key(acts[0])]) | {
+        str(b.atom) for b in r.body if isinstance(b, Lit) and b.sign == POS
+    }
+    for d in domain:
+        if _filled(d, args) not in said:
+            raise rd.fail(
+                f"this effect gives {h.pred}/{len(h.args)} a key that the constraint pinning "
+                f"it may not cover: {_filled(d, args)} is not stated by it or by its action's "
+                "choice rule",
+                s.location,
+            )
+    return Rule(Atom(_moved_name(key(h), taken), (*(h.args[j] for j in keys), h.args[i])), r.body)
