@@ -637,6 +637,34 @@ def test_a_macro_over_choice_inertia_composes_plans_and_checks(tmp_path: Path) -
             11,
             "must read only the atom it keeps",
         ),
+        # the pin ranges over more than the fluent's key
+        (
+            ":- block(B), time(T), not 1",
+            ":- block(B), size(N), time(T), not 1",
+            12,
+            "the pin's static atoms must range over the fluent's key",
+        ),
+        # the pin counts under a condition on the state
+        (
+            "not 1 { on(B,X,T) : place(X) } 1.",
+            "not 1 { on(B,X,T) : place(X), on(X,_,T) } 1.",
+            12,
+            "under static conditions only",
+        ),
+        # the pin counts something else than the values
+        (
+            "not 1 { on(B,X,T) : place(X) } 1.",
+            "1 != #count{ 1 : on(B,X,T), place(X) }.",
+            12,
+            "under static conditions only",
+        ),
+        # another choice rule makes the fluent true at a step
+        (
+            "on(B,X,T) :- move(B,X,T).",
+            "on(B,X,T) :- move(B,X,T).\n{ on(B,table,T) } :- block(B), time(T).",
+            10,
+            "another choice rule chooses on at a step",
+        ),
         # an effect whose key the pin may not cover
         (
             "on(B,X,T) :- move(B,X,T).",
@@ -660,6 +688,16 @@ def test_choice_inertia_that_is_not_a_frame_axiom_is_refused_at_its_place(
     assert main(["plan", str(enc), CHOICE_INST]) == 2
 
 
+def test_choice_inertia_pinned_by_a_count_reads_the_same(tmp_path: Path) -> None:
+    text = Path(CHOICE_INERTIA).read_text()
+    old = "not 1 { on(B,X,T) : place(X) } 1."
+    enc = tmp_path / "count.lp"
+    enc.write_text(text.replace(old, "#count{ X : on(B,X,T), place(X) } != 1."))
+    assert _schemas(str(enc)) == _schemas(CHOICE_INERTIA)
+    result = plan(str(enc), CHOICE_INST, timeout=60)
+    assert result.optimal and result.length == _clingo_optimum(str(enc), CHOICE_INST) == 2
+
+
 def test_an_initial_atom_the_pin_does_not_cover_is_refused(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -667,7 +705,7 @@ def test_an_initial_atom_the_pin_does_not_cover_is_refused(
     inst.write_text(Path(CHOICE_INST).read_text() + "on(table,a,0).\n")
     assert main(["plan", CHOICE_INERTIA, str(inst)]) == 2
     err = capsys.readouterr().err
-    assert "whose key the constraint that pins it does not cover (block(K0))" in err
+    assert "the constraint that pins it does not cover (block(K0), place(K1))" in err
     # without the inertia dialect, the choice rule is refused as before
     assert main(["plan", CHOICE_INERTIA, CHOICE_INST, "--dialect", "shift"]) == 2
     assert "inertia written as a choice rule" in capsys.readouterr().err

@@ -114,7 +114,7 @@ def _check_pinned(program: Program) -> None:
     if found:
         p = pinned[0]
         raise InputError(
-            f"the initial state has an atom of {p.fluent[0]}/{p.fluent[1]} whose key the "
+            f"the initial state has an atom of {p.fluent[0]}/{p.fluent[1]} whose key or value the "
             f"constraint that pins it does not cover ({', '.join(map(str, p.domain))})".replace(
                 "CHK_KEY_", "K"
             )

@@ -16,17 +16,19 @@ convention, before the other dialects), and keeps the pin. It is read so only wh
 
 - the choice rule has one element, no condition, and reads only the kept atom and the time
   scaffolding (the time predicate, comparisons of the time variable);
-- one constraint pins the fluent: ``not 1 { f(K,V,T) : .. } 1`` or ``#count{ V : f(K,V,T) }
-  != 1``, its other literals static atoms and the time predicate only (no comparison: it holds
-  at every step, time 0 included, so every state the instance starts from satisfies it);
+- one constraint pins the fluent: ``not 1 { f(K,V,T) : d(V) } 1`` or ``#count{ V : f(K,V,T),
+  d(V) } != 1`` (distinct variables, the values counted under static conditions), its other
+  literals static atoms over the key and the time predicate only (no comparison: it holds at
+  every step, time 0 included, so every state the instance starts from satisfies it);
+- no other choice rule chooses the fluent at a step;
 - every other rule for the fluent is an effect (it names an action) or holds at a constant
-  time (the initial state), and every effect's key satisfies the pin's static atoms where its
-  action's choice rule or the effect itself says so literally.
+  time (the initial state), and every effect's key and value satisfy the pin's static atoms
+  where its action's choice rule or the effect itself says so literally.
 
-Otherwise it is refused with its place and the condition that fails. What the pin's domain
-does not cover (an initial atom of a key outside it, which the choice could drop) is the one
-thing read on trust from the instance: ``pinned`` names the pin's atoms so that a caller with
-the instance can test it (:func:`unpinned_rule`).
+Otherwise it is refused with its place and the condition that fails. What the pin's static
+atoms do not cover (an initial atom of a key or value outside them, which the choice could
+drop) can only be seen with the instance: :meth:`Pinned.unpinned_rules` gives the rules that
+find such an atom, and :func:`macrogen.plan.program.load_program` refuses the instance.
 """
 
 from __future__ import annotations
@@ -72,8 +74,8 @@ class Pinned:
 
     def unpinned_rules(self, time: int) -> list[str]:
         """Rules that derive ``chk__unpinned`` from an atom of the fluent at ``time`` (time
-        last, as in the internal form) whose key the pin does not cover."""
-        args = [f"{_KEY}_{j}" if j in self.keys else "_" for j in range(self.fluent[1] - 1)]
+        last, as in the internal form) whose key or value the pin does not cover."""
+        args = [f"{_KEY}_{j}" for j in range(self.fluent[1] - 1)]
         atom = f"{self.fluent[0]}({','.join([*args, str(time)])})"
         return [f"chk__unpinned :- {atom}, not {d}." for d in self.domain]
 
@@ -139,56 +141,83 @@ class _Reader:
         return ClassificationError(f"inertia written as a choice rule is not read: {why}", where)
 
     def pin(self, f: Key, where: SourceLocation) -> tuple[tuple[int, ...], list[Atom]]:
-        """The key positions of ``f`` and the pin's static atoms (over the key variables)."""
+        """The key positions of ``f`` and the pin's static atoms (its body's and its
+        element's, their variables named by the positions of ``f``)."""
         i = self.tm.positions[f]
         for s in self.parsed.statements:
             r = s.rule
             if r is None or r.head is not None:
                 continue
             aggs = [(b, p) for b in r.body if (p := _pin_aggregate(b, f, i)) is not None]
-            if len(aggs) != 1:
-                continue
-            agg, (atom, _) = aggs[0]
-            rest = [b for b in r.body if b is not agg]
-            time = atom.args[i]
-            if not isinstance(time, Var):
-                continue
-            statics = [
-                b
-                for b in rest
-                if isinstance(b, Lit)
-                and not self.tm.is_timed(b.atom)
-                and b.atom.pred != self.tm.time_pred
-            ]
-            timing = [b for b in rest if b not in statics]
-            ok_time = all(
-                isinstance(b, Lit) and b.sign == POS and b.atom.pred == self.tm.time_pred
-                for b in timing
-            )
-            if not ok_time or not timing or any(b.sign != POS for b in statics):
-                raise self.fail(
-                    f"the constraint that pins {f[0]}/{f[1]} must hold at every step (its "
-                    "body: static atoms, the time predicate, no comparison)",
-                    s.location,
-                )
-            outside = {v for b in rest for v in term_vars_of(b)}
-            keys = tuple(
-                j
-                for j, t in enumerate(atom.args)
-                if j != i and isinstance(t, Var) and t.name in outside
-            )
-            values = [t for j, t in enumerate(atom.args) if j != i and j not in keys]
-            if not all(isinstance(t, Var) for t in (*values, *(atom.args[j] for j in keys))):
-                raise self.fail("the pin's atom must have variables only", s.location)
-            key_vars = {str(atom.args[j]) for j in keys}
-            domain = [b.atom for b in statics if set(b.atom.vars()) & key_vars]
-            renamed = [_rename(a, {str(atom.args[j]): j for j in keys}) for a in domain]
-            return keys, renamed
+            if len(aggs) == 1:
+                return self._pin_of(r, aggs[0][0], *aggs[0][1], f, s.location)
         raise self.fail(
             f"no constraint pins {f[0]}/{f[1]} (':- k(K), time(T), not 1 {{ {f[0]}(K,V,T) : "
             "d(V) } 1.'): the choice may drop it in any step",
             where,
         )
+
+    def _static(self, b: BodyLit) -> bool:
+        return (
+            isinstance(b, Lit)
+            and b.sign == POS
+            and not self.tm.is_timed(b.atom)
+            and b.atom.pred != self.tm.time_pred
+        )
+
+    def _pin_of(
+        self,
+        r: Rule,
+        agg: BodyLit,
+        atom: Atom,
+        cond: tuple[BodyLit, ...],
+        f: Key,
+        where: SourceLocation,
+    ) -> tuple[tuple[int, ...], list[Atom]]:
+        i = self.tm.positions[f]
+        rest = [b for b in r.body if b is not agg]
+        statics = [b for b in rest if self._static(b)]
+        timing = [b for b in rest if b not in statics]
+        time = atom.args[i]
+        at_every_step = bool(timing) and all(
+            isinstance(b, Lit)
+            and b.sign == POS
+            and b.atom.pred == self.tm.time_pred
+            and b.atom.args == (time,)
+            for b in timing
+        )
+        if not isinstance(time, Var) or not at_every_step:
+            raise self.fail(
+                f"the constraint that pins {f[0]}/{f[1]} must hold at every step (its body: "
+                "static atoms and the time predicate of the pinned atom's step, no comparison)",
+                where,
+            )
+        args = [t for j, t in enumerate(atom.args) if j != i]
+        if not all(isinstance(t, Var) and not t.is_wild for t in args) or len(
+            set(map(str, args))
+        ) != len(args):
+            raise self.fail("the pin's atom must have distinct variables only", where)
+        outside = {v for b in statics for v in term_vars_of(b)}
+        keys = tuple(j for j, t in enumerate(atom.args) if j != i and str(t) in outside)
+        values = {str(atom.args[j]) for j in range(len(atom.args)) if j != i and j not in keys}
+        if outside - {str(atom.args[j]) for j in keys}:
+            raise self.fail("the pin's static atoms must range over the fluent's key", where)
+        if not all(self._static(c) for c in cond) or not _counts(agg, values):
+            raise self.fail(
+                "the pin must count the fluent's values under static conditions only", where
+            )
+        names = {str(t): j for j, t in enumerate(atom.args) if j != i}
+        domain = [b.atom for b in (*statics, *cond) if isinstance(b, Lit)]
+        return keys, [_rename(a, names) for a in domain]
+
+
+def _counts(agg: BodyLit, values: set[str]) -> bool:
+    """A ``#count`` element's terms are the fluent's values (a set aggregate counts atoms)."""
+    assert isinstance(agg, Agg)
+    e = agg.elements[0]
+    if isinstance(e, CondLit):
+        return True
+    return len(e.terms) == len(values) and {str(t) for t in e.terms} == values
 
 
 def term_vars_of(b: BodyLit) -> set[str]:
@@ -273,6 +302,15 @@ def read_choice_inertia(parsed: Parsed, tm: TimeModel) -> tuple[Parsed, tuple[Pi
                 s.location,
             )
         pins[key(h)] = rd.pin(key(h), s.location)
+    for i, s in enumerate(parsed.statements):
+        head = s.rule.head if s.rule is not None else None
+        if i not in found and isinstance(head, Choice):
+            for e in head.elements:
+                t = tm.time_arg(e.lit.atom)
+                if key(e.lit.atom) in pins and t is not None and list(term_vars(t)):
+                    raise rd.fail(
+                        f"another choice rule chooses {e.lit.atom.pred} at a step", s.location
+                    )
     taken = _taken(parsed, tm, actions, pins)
     out = without_statements(parsed)
     seen = {str(s.rule) for s in parsed.statements if s.rule is not None}
@@ -373,16 +411,16 @@ def _moved(
             s.location,
         )
     keys, domain = pins[key(h)]
-    args = tuple(h.args[j] if j in keys else Var("_") for j in range(len(h.args)))
+    args = h.args
     said = _said(acts[0], actions[key(acts[0])]) | {
         str(b.atom) for b in r.body if isinstance(b, Lit) and b.sign == POS
     }
     for d in domain:
         if _filled(d, args) not in said:
             raise rd.fail(
-                f"this effect gives {h.pred}/{len(h.args)} a key that the constraint pinning "
-                f"it may not cover: {_filled(d, args)} is not stated by it or by its action's "
-                "choice rule",
+                f"this effect gives {h.pred}/{len(h.args)} a key or value that the constraint "
+                f"pinning it may not cover: {_filled(d, args)} is not stated by it or by its "
+                "action's choice rule",
                 s.location,
             )
     return Rule(Atom(_moved_name(key(h), taken), (*(h.args[j] for j in keys), h.args[i])), r.body)
