@@ -553,3 +553,211 @@ def test_a_spec_with_term_arguments_reads_back_what_it_prints(
     for s, (_, args) in zip(back, steps, strict=True):
         assert not {v for t in s.args for v in term_vars(t)} - {"_"}
         assert list(s.args) == [subst_term(a, binding) for a in args]
+
+
+# ---------------------------------------------------------------------------------------------
+# inertia written as a choice rule (the Potassco guide's style), pinned by "exactly one place
+# per block at every step": read as its frame axiom; the variants that are not, refused
+
+
+CHOICE_INERTIA = str(DATA / "guide" / "choice_inertia.lp")
+CHOICE_INST = str(DATA / "guide" / "choice_inertia_inst.lp")
+
+
+def _clingo_optimum(encoding: str, instance: str, most: int = 10) -> int | None:
+    """The least horizon at which clingo finds a model of the encoding as written."""
+    for h in range(most + 1):
+        ctl = clingo.Control(["-c", f"horizon={h}"])
+        ctl.load(encoding)
+        ctl.load(instance)
+        ctl.ground([("base", [])])
+        if ctl.solve().satisfiable:
+            return h
+    return None
+
+
+def test_inertia_as_a_choice_rule_reads_as_its_frame_axiom() -> None:
+    domain = load_domain(CHOICE_INERTIA)
+    assert "inertia" in str(domain.convention) and "shift" in str(domain.convention)
+    assert _schemas(CHOICE_INERTIA) == {"move": ([], ["on(_,B)"], ["on(B,X)"], ["on(B,_)"])}
+    (move,) = domain.actions
+    assert sorted(map(str, move.static)) == ["block(B)", "place(X)"]
+
+
+TOWERS = [
+    # (blocks, initial state, goal): own small instances
+    ("a;b;c", "on(a,table,0). on(b,a,0). on(c,table,0).", "goal(a,b). goal(b,c). goal(c,table)."),
+    ("a;b;c", "on(a,b,0). on(b,c,0). on(c,table,0).", "goal(c,b). goal(b,a). goal(a,table)."),
+    ("a;b;c;d", "on(a,table,0). on(b,table,0). on(c,a,0). on(d,c,0).", "goal(a,b). goal(b,c)."),
+    ("a;b", "on(a,table,0). on(b,table,0).", "goal(a,table). goal(b,table)."),
+]
+
+
+@pytest.mark.parametrize(("blocks", "init", "goal"), TOWERS)
+def test_inertia_as_a_choice_rule_plans_at_clingos_optimum(
+    tmp_path: Path, blocks: str, init: str, goal: str
+) -> None:
+    inst = tmp_path / "inst.lp"
+    inst.write_text(f"#const horizon=8.\nblock({blocks}). place({blocks};table).\n{init}\n{goal}\n")
+    want = _clingo_optimum(CHOICE_INERTIA, str(inst), 8)
+    result = plan(CHOICE_INERTIA, str(inst), timeout=120)
+    assert want is not None and result.solved and result.optimal
+    assert result.length == want  # the plan is replayed on the encoding as written, too
+
+
+def test_a_macro_over_choice_inertia_composes_plans_and_checks(tmp_path: Path) -> None:
+    spec = tmp_path / "hop.macros"
+    spec.write_text("macro hop(B,X,Y) = move(B,X) ; move(B,Y).\n")
+    out = tmp_path / "hop.lp"
+    text = compile_macros(CHOICE_INERTIA, str(spec)).text()
+    assert "{ on(B,X,T) } :- on(B,X,T-1), time(T), T > 0." in text  # the user's own rule
+    out.write_text(text)
+    result = plan(str(out), CHOICE_INST, timeout=120)
+    assert result.solved and result.stats["expansion_replayed"] is True
+    assert len(result.expanded) == _clingo_optimum(CHOICE_INERTIA, CHOICE_INST)
+    assert check(CHOICE_INERTIA, str(out), [CHOICE_INST], depth=2).exit_status in (0, 4)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "line", "why"),
+    [
+        # the pin does not hold at time 0
+        (
+            ":- block(B), time(T), not 1",
+            ":- block(B), time(T), T > 0, not 1",
+            12,
+            "the constraint that pins on/3 must hold at every step",
+        ),
+        # no pin at all: the choice may drop a block's place
+        (":- block(B), time(T), not 1 { on(B,X,T) : place(X) } 1.\n", "", 11, "no constraint pins"),
+        # the choice reads more than the atom it keeps
+        (
+            "{ on(B,X,T) } :- on(B,X,T-1), time(T), T > 0.",
+            "{ on(B,X,T) } :- on(B,X,T-1), time(T), T > 0, block(X).",
+            11,
+            "must read only the atom it keeps",
+        ),
+        # the pin ranges over more than the fluent's key
+        (
+            ":- block(B), time(T), not 1",
+            ":- block(B), size(N), time(T), not 1",
+            12,
+            "the pin's static atoms must range over the fluent's key",
+        ),
+        # the pin counts under a condition on the state
+        (
+            "not 1 { on(B,X,T) : place(X) } 1.",
+            "not 1 { on(B,X,T) : place(X), on(X,_,T) } 1.",
+            12,
+            "under static conditions only",
+        ),
+        # the pin counts something else than the values
+        (
+            "not 1 { on(B,X,T) : place(X) } 1.",
+            "1 != #count{ 1 : on(B,X,T), place(X) }.",
+            12,
+            "under static conditions only",
+        ),
+        # another choice rule makes the fluent true at a step
+        (
+            "on(B,X,T) :- move(B,X,T).",
+            "on(B,X,T) :- move(B,X,T).\n{ on(B,table,T) } :- block(B), time(T).",
+            10,
+            "another choice rule chooses on at a step",
+        ),
+        # an effect whose key the pin may not cover
+        (
+            "on(B,X,T) :- move(B,X,T).",
+            "on(B,X,T) :- move(B,X,T).\non(X,B,T) :- move(B,X,T), place(X).",
+            10,
+            "is not stated by it or by its action's choice rule",
+        ),
+    ],
+)
+def test_choice_inertia_that_is_not_a_frame_axiom_is_refused_at_its_place(
+    tmp_path: Path, old: str, new: str, line: int, why: str
+) -> None:
+    text = Path(CHOICE_INERTIA).read_text()
+    assert old in text
+    enc = tmp_path / "enc.lp"
+    enc.write_text(text.replace(old, new))
+    with pytest.raises(ClassificationError) as err:
+        load_domain(str(enc))
+    assert err.value.location is not None and err.value.location.line >= line
+    assert why in err.value.message, err.value.message
+    assert main(["plan", str(enc), CHOICE_INST]) == 2
+
+
+def test_choice_inertia_pinned_by_a_count_reads_the_same(tmp_path: Path) -> None:
+    text = Path(CHOICE_INERTIA).read_text()
+    old = "not 1 { on(B,X,T) : place(X) } 1."
+    enc = tmp_path / "count.lp"
+    enc.write_text(text.replace(old, "#count{ X : on(B,X,T), place(X) } != 1."))
+    assert _schemas(str(enc)) == _schemas(CHOICE_INERTIA)
+    result = plan(str(enc), CHOICE_INST, timeout=60)
+    assert result.optimal and result.length == _clingo_optimum(str(enc), CHOICE_INST) == 2
+
+
+def test_an_initial_atom_the_pin_does_not_cover_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    inst = tmp_path / "inst.lp"
+    inst.write_text(Path(CHOICE_INST).read_text() + "on(table,a,0).\n")
+    assert main(["plan", CHOICE_INERTIA, str(inst)]) == 2
+    err = capsys.readouterr().err
+    assert "the constraint that pins it does not cover (block(K0), place(K1))" in err
+    # without the inertia dialect, the choice rule is refused as before
+    assert main(["plan", CHOICE_INERTIA, CHOICE_INST, "--dialect", "shift"]) == 2
+    assert "inertia written as a choice rule" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------------------------------------
+# macrogen parse over reified actions: one table per function symbol, the same in JSON
+
+PAINTED = """\
+#const n = 2.
+time(1..n).
+action(move(X,Y)) :- block(X), location(Y), X != Y.
+action(paint(X,C)) :- block(X), colour(C).
+{ occurs(A,T) : action(A) } 1 :- time(T).
+:- occurs(move(X,Y),T), holds(on(Z,X),T-1).
+holds(on(X,Y),T) :- occurs(move(X,Y),T).
+del(on(X,Z),T) :- occurs(move(X,Y),T), holds(on(X,Z),T-1).
+holds(colour(B,C),T) :- occurs(paint(B,C),T).
+del(colour(B,D),T) :- occurs(paint(B,C),T), holds(colour(B,D),T-1), D != C.
+holds(F,T) :- holds(F,T-1), not del(F,T), time(T).
+"""
+
+
+def test_parse_prints_one_schema_per_case_of_a_reified_action(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import json
+
+    enc = tmp_path / "painted.lp"
+    enc.write_text(PAINTED)
+    assert main(["parse", str(enc)]) == 0
+    text = capsys.readouterr().out
+    heads = [ln.split()[0] for ln in text.splitlines() if ln.startswith("occurs(")]
+    assert heads[:2] == ["occurs(move(X,Y))", "occurs(paint(B,C))"]
+    assert "A = move" not in text and "A = paint" not in text
+    assert "occurs(A) of any other term (action(A)): nothing" in text
+    assert main(["parse", str(enc), "--json"]) == 0
+    (occurs,) = json.loads(capsys.readouterr().out)["actions"]
+    assert occurs["params"] == ["A"]  # the generic action as before, its cases beside it
+    cases = {c["case"]: c for c in occurs["cases"]}
+    assert list(cases) == heads[:2]
+    move, paint = cases["occurs(move(X,Y))"], cases["occurs(paint(B,C))"]
+    assert move["params"] == ["X", "Y"] and paint["params"] == ["B", "C"]
+    assert move["static"] == ["action(move(X,Y))"]
+    assert (move["add"], move["del"]) == (["holds(on(X,Y))"], ["holds(on(X,Z)) : holds(on(X,Z))"])
+    assert [c["constraint"] for c in move["constraints"]] == [
+        ":- occurs(move(X,Y)), holds(on(Z,X))."
+    ]
+    assert paint["add"] == ["holds(colour(B,C))"] and paint["constraints"] == []
+    assert paint["del"] == ["holds(colour(B,D)) : holds(colour(B,D)), D != C"]
+    # each case's table in the text is its JSON
+    assert "  add        holds(colour(B,C))" in text
+    # an action with no cases keeps the JSON it had: no "cases" key
+    assert main(["parse", GRIPPER, "--json"]) == 0
+    assert all("cases" not in a for a in json.loads(capsys.readouterr().out)["actions"])
