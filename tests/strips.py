@@ -59,7 +59,16 @@ def applicable(act: Act, binding: dict[str, int], state: frozenset[GroundAtom]) 
         return False
     if any((f, ground(args, binding)) not in state for f, args in act.pre):
         return False
-    return all((f, ground(args, binding)) not in state for f, args in act.pre_neg)
+    # a negative precondition with "_" needs no atom of its pattern at all: not on(_,X)
+    return not any(
+        atom[0] == f and _matches(ground(args, binding), atom[1])
+        for f, args in act.pre_neg
+        for atom in state
+    )
+
+
+def _matches(pattern: tuple[int | str, ...], values: tuple[int | str, ...]) -> bool:
+    return all(p == "_" or p == v for p, v in zip(pattern, values, strict=True))
 
 
 def apply(act: Act, binding: dict[str, int], state: frozenset[GroundAtom]) -> frozenset[GroundAtom]:
@@ -159,7 +168,8 @@ def action(draw: st.DrawFn, name: str, plain: bool = False) -> Act:
     if n == 2:
         pre.append(("r", (params[1],)))
     pre += draw(st.lists(literal(params), max_size=1))
-    pre_neg = draw(st.lists(literal(params), max_size=1))
+    # "_" in a negative precondition: no atom of the pattern (PDDL's reading has none)
+    pre_neg = draw(st.lists(literal(params, wild=not plain), max_size=1))
     add = draw(st.lists(literal(params), min_size=1, max_size=2))
     delete = draw(st.lists(literal(params, wild=True, constants=not plain), max_size=2))
     if plain:  # deletes a frame exception can say: no parameter twice

@@ -469,3 +469,44 @@ def test_a_fresh_parameter_is_never_the_time_variable() -> None:
     domain = read_domain_text(text, "t.lp")
     (comp,) = _compose(domain, "macro m = a ; a.")
     assert "T" not in comp.macro.schema.params
+
+
+BLOCKS_FRAME = """\
+time(0..horizon).
+{ move(B,X,T) : block(B), place(X) } 1 :- time(T), T > 0.
+:- move(B,X,T), on(_,B,T-1).
+:- move(B,X,T), on(_,X,T-1), block(X).
+:- move(B,B,T).
+on(B,X,T) :- move(B,X,T).
+on(B,X,T) :- on(B,X,T-1), time(T), T > 0, not moved(B,T).
+moved(B,T) :- move(B,X,T).
+:- goal(B,X), not on(B,X,horizon).
+"""
+
+
+def test_a_partial_delete_does_not_make_a_wildcard_false(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a review: step 2 needs `not on(_,B2)` (nothing on B2); step 1 deletes
+    `on(B1,_)`, which takes one block off B2 at most. The composer took the delete for making
+    the wildcard false and dropped the condition; `check` found 36 reachable differences."""
+    from macrogen.cli import main
+
+    base = tmp_path / "blocks.lp"
+    base.write_text(BLOCKS_FRAME)
+    spec = tmp_path / "two.macros"
+    spec.write_text("macro two(B1,X1,B2,X2) = move(B1,X1) ; move(B2,X2).\n")
+    inst = tmp_path / "inst.lp"
+    inst.write_text(
+        "#const horizon=4.\nblock(a;b;c). place(a;b;c;table).\n"
+        "on(a,table,0). on(b,a,0). on(c,table,0).\ngoal(a,b). goal(b,c).\n"
+    )
+    out = tmp_path / "two.lp"
+    assert main(["compose", str(base), str(spec), "--out", str(out)]) == 0
+    capsys.readouterr()
+    code = main(["check", str(base), str(out), "--instances", str(inst), "--spec", str(spec)])
+    text = capsys.readouterr().out
+    assert code in (0, 4) and "NOT EQUIVALENT" not in text, text
+    # the condition is read on the state between the steps: nothing on B2 there
+    (comp,) = compose_all(load_domain([str(base)]), parse_spec(spec.read_text()))
+    assert any("B2" in str(c) for c in comp.macro.schema.constraints)

@@ -18,9 +18,9 @@ from enum import Enum
 
 from macrogen.compose.macro import Bound, Frame
 from macrogen.compose.states import Changes
-from macrogen.compose.terms import differ, meet, same_pred
+from macrogen.compose.terms import covers, differ, meet, same_pred
 from macrogen.errors import CompositionError
-from macrogen.model import Atom, BodyLit, Cmp, Effect, Term
+from macrogen.model import WILD, Atom, BodyLit, Cmp, Effect, Term
 
 
 class Where(Enum):
@@ -119,11 +119,16 @@ class Regression:
         for e, m in undone:
             if e.condition:
                 return Outcome(Where.STAGE)
+            if positive and WILD in p.args and not covers(e.atom, p):
+                # `on(_,B)` needed true, `on(B1,_)` deleted: some witnesses go, others may stay
+                return Outcome(Where.STAGE)
             if not m:
                 raise self._never(p, k, b, positive)
             conditions.append(differ(m))
         if not positive:
-            if any(not m and not e.condition for e, m in made):
+            # needed false: only a delete of every instance makes it so (deleting `on(B1,_)`
+            # leaves `on(Y,B)` for Y != B1, so `not on(_,B)` is still to be read)
+            if any(not m and not e.condition and covers(e.atom, p) for e, m in made):
                 return Outcome(Where.DONE, conditions)
             if made:
                 return Outcome(Where.STAGE)

@@ -62,6 +62,12 @@ def meet(a: Sequence[Term], b: Sequence[Term]) -> list[tuple[Term, Term]] | None
     return eqs
 
 
+def covers(effect: Atom, p: Atom) -> bool:
+    """Every instance of ``p`` is one of ``effect``: where ``p`` has a wildcard, so has the
+    effect (``on(_,_)`` covers ``on(_,B)``; ``on(B1,_)`` does not)."""
+    return all(x != WILD or y == WILD for x, y in zip(p.args, effect.args, strict=True))
+
+
 def differ(eqs: list[tuple[Term, Term]]) -> Cmp:
     """The condition that the equalities ``eqs`` do not all hold."""
     if len(eqs) == 1:
