@@ -63,7 +63,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help="named encodings; '+' joins files into one encoding (the first is the main one)",
     )
     what.add_argument("--instances", metavar="DIR", help="DIR/<links>_<angles>/*.lp or *.asp")
-    how = parser.add_argument_group("how")
+    _how_options(parser.add_argument_group("how"))
+    _slurm_options(parser.add_argument_group("Slurm"))
+    parser.set_defaults(run=run)
+
+
+def _how_options(how: argparse._ArgumentGroup) -> None:
+    """The limits and the planner of each run, and the store."""
     how.add_argument("--timeout", type=seconds, default=300.0, metavar="S", help="default 300")
     how.add_argument(
         "--memory-limit",
@@ -107,7 +113,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=None,
         help="progress bar (default: when stderr is a terminal)",
     )
-    slurm = parser.add_argument_group("Slurm")
+
+
+def _slurm_options(slurm: argparse._ArgumentGroup) -> None:
+    """A run as a Slurm job array."""
     forms = slurm.add_mutually_exclusive_group()
     forms.add_argument("--emit-slurm", metavar="DIR", help="write a job array instead of running")
     forms.add_argument("--collect", metavar="DIR", help="merge a job's results into --db")
@@ -125,7 +134,6 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar="OPTION",
         help="with --emit-slurm: an extra #SBATCH line, e.g. --sbatch=--partition=long",
     )
-    parser.set_defaults(run=run)
 
 
 # ---------------------------------------------------------------------------------------------

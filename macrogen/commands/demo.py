@@ -92,11 +92,38 @@ def _plan(files: list[str], instance: Path, timeout: float, constants: dict[str,
 
 
 def run(args: argparse.Namespace) -> int:
-    root = Path(args.root)
+    root, out = Path(args.root), Path(args.out)
+    _prepare(root, out)
+    base = [str(root / BASE), str(root / SYMMETRY)]
+    maes = _compile(root, base, out)
+    inst, instance = _generate(args, out)
+    results = _plan_both(root, base, maes, instance, args.timeout)
+    maes_plan = results[1][1]
+    if maes_plan.solved:
+        _say("\n6. The MAES plan, each macro step expanded into its simple actions")
+        for st in maes_plan.steps:
+            line = f"   {st.step:>2}  {st}"
+            if st.expands_to:
+                line += "\n       = " + " ; ".join(
+                    f"{a}({','.join(map(str, xs))})" for a, xs in st.expands_to
+                )
+            _say(line)
+    status = _replay(inst, results, args.timeout)
+    written = "maes.lp, instance.lp"
+    if maes_plan.solved:
+        picture = args.picture or str(out / "plan.svg")
+        drawn = _draw(str(instance), maes_plan, picture)
+        if drawn:
+            written += ", plan.svg" if args.picture is None else ""
+    _say(f"\nFiles in {out}/: {written}. Next: docs/cli.md, README.md.")
+    return status
+
+
+def _prepare(root: Path, out: Path) -> None:
+    """The demo's inputs are there, and its outputs may be written (never over an input)."""
     for rel in (BASE, SYMMETRY, BOUND, MACROS):
         if not (root / rel).is_file():
             raise InputError(f"{root / rel}: not found (run the demo from the checkout)")
-    out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise InputError(
             "--out is a file: the demo writes a directory (maes.lp, instance.lp)",
@@ -110,8 +137,10 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(
             f"cannot create the directory: {exc.strerror}", SourceLocation(str(out))
         ) from None
-    base = [str(root / BASE), str(root / SYMMETRY)]
 
+
+def _compile(root: Path, base: list[str], out: Path) -> Path:
+    """Steps 1 to 3: parse, compose and write the macro encoding (its path)."""
     _say(f"1. Parse {BASE} (with the symmetry breaking of {SYMMETRY})")
     compiled = compile_macros(base, str(root / MACROS))
     for a in compiled.domain.actions:
@@ -138,8 +167,12 @@ def run(args: argparse.Namespace) -> int:
         f"\n3. Write the macro encoding (MAES: the macros beside the simple actions, over SAES "
         f"with its symmetry breaking, as encodings/generated/maes_symmetry.lp): {maes}"
     )
+    return maes
 
-    ((rel, inst),) = articulated.generate("extended", [args.links], [args.angles], 1, args.seed)
+
+def _generate(args: argparse.Namespace, out: Path) -> tuple[articulated.Instance, Path]:
+    """Step 4: the instance, and the file it is written to."""
+    ((_, inst),) = articulated.generate("extended", [args.links], [args.angles], 1, args.seed)
     instance = out / "instance.lp"
     write_atomic(instance, articulated.write_instance(inst))
     optimum = articulated.optimum(inst)
@@ -147,19 +180,25 @@ def run(args: argparse.Namespace) -> int:
         f"\n4. Generate an object of {args.links} links at {args.angles} angles: {instance} "
         f"(its optimum, by the domain's own dynamic program: {optimum} simple steps)"
     )
+    return inst, instance
 
+
+def _plan_both(
+    root: Path, base: list[str], maes: Path, instance: Path, timeout: float
+) -> list[tuple[str, Plan, float]]:
+    """Step 5: SAES and MAES planned, and their table."""
     _say(
         "\n5. Plan with SAES and with MAES (incremental, from the admissible lower bound; "
         "'optimal' is the fewest steps of the encoding: for MAES, macro steps)"
     )
-    runs = [
+    runs: list[tuple[str, list[str], dict[str, str]]] = [
         ("SAES", [*base, str(root / BOUND)], {}),
         ("MAES", [str(maes), str(root / BOUND)], {"setup": "1"}),
     ]
     results: list[tuple[str, Plan, float]] = []
     for name, files, constants in runs:
         t0 = time.monotonic()
-        result = _plan(files, instance, args.timeout, constants)
+        result = _plan(files, instance, timeout, constants)
         results.append((name, result, time.monotonic() - t0))
     _say(f"   {'':6}{'status':>9}{'steps':>7}{'simple steps':>14}{'time':>9}{'optimal':>9}")
     for name, result, took in results:
@@ -169,23 +208,18 @@ def run(args: argparse.Namespace) -> int:
             f"   {name:6}{result.status:>9}{steps!s:>7}{simple!s:>14}{took:>8.2f}s"
             f"{'yes' if result.optimal else 'no':>9}"
         )
+    return results
 
-    name, maes_plan, _ = results[1]
-    if maes_plan.solved:
-        _say("\n6. The MAES plan, each macro step expanded into its simple actions")
-        for st in maes_plan.steps:
-            line = f"   {st.step:>2}  {st}"
-            if st.expands_to:
-                line += "\n       = " + " ; ".join(
-                    f"{a}({','.join(map(str, xs))})" for a, xs in st.expands_to
-                )
-            _say(line)
 
+def _replay(
+    inst: articulated.Instance, results: list[tuple[str, Plan, float]], timeout: float
+) -> int:
+    """Step 7: both plans replayed by the simulator; 1 when one is missing or invalid."""
     _say("\n7. Replay both plans in the reference simulator (Python, independent of ASP)")
     status = 0
     for name, result, _ in results:
         if not result.solved:
-            _say(f"   {name}: no plan within {args.timeout:.0f} s")
+            _say(f"   {name}: no plan within {timeout:.0f} s")
             status = 1
             continue
         check = articulated.validate_plan(inst, [s.to_json() for s in result.steps])
@@ -193,13 +227,6 @@ def run(args: argparse.Namespace) -> int:
         _say(f"   {name}: {verdict}")
         if not check.ok:
             status = 1
-    written = "maes.lp, instance.lp"
-    if maes_plan.solved:
-        picture = args.picture or str(out / "plan.svg")
-        drawn = _draw(str(instance), maes_plan, picture)
-        if drawn:
-            written += ", plan.svg" if args.picture is None else ""
-    _say(f"\nFiles in {out}/: {written}. Next: docs/cli.md, README.md.")
     return status
 
 

@@ -55,6 +55,21 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="one more encoding file, loaded with the encoding (repeatable)",
     )
     p.add_argument("--mode", choices=MODES, default="incremental")
+    _limit_options(p)
+    _search_options(p)
+    _backend_options(p)
+    add_dialect_option(p)
+    p.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    p.add_argument(
+        "--show",
+        metavar="FILE",
+        help="draw the plan found, one frame per step (.svg, .png: a grid; .gif: an animation)",
+    )
+    p.set_defaults(run=run)
+
+
+def _limit_options(p: argparse.ArgumentParser) -> None:
+    """The limits: time, memory, horizon."""
     p.add_argument(
         "--timeout",
         type=seconds,
@@ -76,6 +91,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         default=None,
         metavar="H",
     )
+
+
+def _search_options(p: argparse.ArgumentParser) -> None:
+    """How the least horizon is searched for."""
     p.add_argument(
         "--start-horizon",
         default=None,
@@ -102,6 +121,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         action="store_true",
         help="return the first plan of a growing horizon schedule, not the shortest",
     )
+
+
+def _backend_options(p: argparse.ArgumentParser) -> None:
+    """The solver and how it is configured."""
     p.add_argument("--threads", type=integer(1, 1024), default=1, metavar="K")
     p.add_argument(
         "--config",
@@ -131,14 +154,6 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "lmcut (optimal; no conditional effects), lama-first (satisficing; the default "
         "with --satisficing)",
     )
-    add_dialect_option(p)
-    p.add_argument("--json", action="store_true", help="one JSON object on stdout")
-    p.add_argument(
-        "--show",
-        metavar="FILE",
-        help="draw the plan found, one frame per step (.svg, .png: a grid; .gif: an animation)",
-    )
-    p.set_defaults(run=run)
 
 
 def _start(text: str) -> int | str:

@@ -51,6 +51,14 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "why. The output is a macro specification that `macrogen compose` reads.",
     )
     p.add_argument("encoding", help="the encoding whose actions the macros compose")
+    _source_options(p)
+    _selection_options(p)
+    _output_options(p)
+    p.set_defaults(run=run)
+
+
+def _source_options(p: argparse.ArgumentParser) -> None:
+    """Where the plans come from (files, or instances solved first), and how to solve."""
     source = p.add_mutually_exclusive_group()
     source.add_argument(
         "--plans",
@@ -91,6 +99,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         metavar="DIR",
         help="keep the plans found, one JSON file per instance, for --plans later",
     )
+
+
+def _selection_options(p: argparse.ArgumentParser) -> None:
+    """Which macros are kept and how they are ranked."""
     p.add_argument(
         "--max-length",
         type=integer(2, 16, "steps of one macro"),
@@ -134,6 +146,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="score the macros of SPEC on the plans instead (in its order), e.g. to compare "
         "them with the suggestions",
     )
+
+
+def _output_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="a JSON list of suggestions, best first")
     p.add_argument("--out", metavar="FILE", help="write the specification (or JSON) here")
     p.add_argument(
@@ -141,7 +156,6 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         action="store_true",
         help="say on stderr what was left out and why, and how each instance went",
     )
-    p.set_defaults(run=run)
 
 
 def _start(text: str) -> int | str:
