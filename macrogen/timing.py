@@ -261,37 +261,68 @@ def _find_time_pred(
     for _, s in rules:
         rule = s.rule
         assert rule is not None
-        head = rule.head
-        if isinstance(head, Choice):
-            timed.update(e.lit.atom.pred for e in head.elements)
-        elif isinstance(head, Atom) and any(_shifted_var(t) for t in head.args):
-            timed.add(head.pred)
         shifted = {v for a, _ in atoms_of(rule) for t in a.args if (v := _shifted_var(t))}
-        if isinstance(head, Atom) and len(head.args) == 1:
-            arg = head.args[0]
-            if isinstance(arg, Var) and arg.name in shifted:
-                timed.add(head.pred)  # f(T) :- f(T-1): derived a step after the body
+        timed.update(_timed_heads(rule, shifted))
         for a, _ in atoms_of(rule):
             pos = declared.get(key(a))
             if pos is not None and isinstance(a.args[pos], Var):
                 shifted.add(a.args[pos].name)  # type: ignore[union-attr]
-        for b in rule.body:
-            if (
-                isinstance(b, Lit)
-                and b.sign == POS
-                and len(b.atom.args) == 1
-                and key(b.atom) not in declared
-            ):
-                arg = b.atom.args[0]
-                var = arg.name if isinstance(arg, Var) else _shifted_var(arg)
-                if var is not None and var in shifted:  # time(T) or time(T-1)
-                    votes[b.atom.pred] += 1
+        votes.update(_time_votes(rule, shifted, declared))
         # facts time(0..H)
+        head = rule.head
         if isinstance(head, Atom) and not rule.body and len(head.args) == 1:
             if isinstance(head.args[0], Interval):
                 facts[head.pred] += 1
                 if isinstance(head.args[0].hi, Sym):
                     symbolic[head.pred] += 1
+    _timed_at_same_step(rules, timed)
+    timed -= {n for n, a in statics or () if a == 1}
+    ranked = sorted(
+        (n for n in votes if n not in timed), key=lambda n: (n not in facts, -votes[n], n)
+    )
+    if ranked:
+        return ranked[0]
+    fallback = [n for n, _ in symbolic.most_common() if n not in timed]
+    return fallback[0] if fallback else None
+
+
+def _timed_heads(rule: Rule, shifted: set[str]) -> set[str]:
+    """The predicates ``rule`` shows to be time-indexed: chosen, derived at ``V+1``, or
+    unary and derived a step after the body (``f(T) :- f(T-1)``)."""
+    head = rule.head
+    out: set[str] = set()
+    if isinstance(head, Choice):
+        out.update(e.lit.atom.pred for e in head.elements)
+    elif isinstance(head, Atom) and any(_shifted_var(t) for t in head.args):
+        out.add(head.pred)
+    if isinstance(head, Atom) and len(head.args) == 1:
+        arg = head.args[0]
+        if isinstance(arg, Var) and arg.name in shifted:
+            out.add(head.pred)
+    return out
+
+
+def _time_votes(rule: Rule, shifted: set[str], declared: dict[Key, int]) -> list[str]:
+    """The unary body predicates of ``rule`` over a time variable (``time(T)`` or
+    ``time(T-1)``): one vote each for the time predicate."""
+    out = []
+    for b in rule.body:
+        if (
+            isinstance(b, Lit)
+            and b.sign == POS
+            and len(b.atom.args) == 1
+            and key(b.atom) not in declared
+        ):
+            arg = b.atom.args[0]
+            var = arg.name if isinstance(arg, Var) else _shifted_var(arg)
+            if var is not None and var in shifted:
+                out.append(b.atom.pred)
+    return out
+
+
+def _timed_at_same_step(rules: list[tuple[int, SourceStatement]], timed: set[str]) -> None:
+    """Add to ``timed`` the unary predicates derived at the step of a timed body atom
+    (``occ(T) :- a(X,T)``)."""
     for _, s in rules:
         rule = s.rule
         assert rule is not None
@@ -304,14 +335,6 @@ def _find_time_pred(
             }
             if reads & timed:
                 timed.add(head.pred)
-    timed -= {n for n, a in statics or () if a == 1}
-    ranked = sorted(
-        (n for n in votes if n not in timed), key=lambda n: (n not in facts, -votes[n], n)
-    )
-    if ranked:
-        return ranked[0]
-    fallback = [n for n, _ in symbolic.most_common() if n not in timed]
-    return fallback[0] if fallback else None
 
 
 def _time_pred_of_vars(rules: list[tuple[int, SourceStatement]], tm: TimeModel) -> str | None:

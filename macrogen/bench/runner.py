@@ -636,15 +636,25 @@ def run_tasks(
                 _deliver(pending.pop(future), future, on_result)
             start_more()
     except BaseException:
-        stop.set()
-        pool.shutdown(wait=True, cancel_futures=True)
-        for future, task in pending.items():
-            if future.done() and not future.cancelled() and future.exception() is None:
-                _deliver(task, future, on_result)
+        _stop(stop, pool, pending, on_result)
         raise
     finally:
         pool.shutdown(wait=True)
         bar.close()
+
+
+def _stop(
+    stop: threading.Event,
+    pool: ThreadPoolExecutor,
+    pending: dict[Future[RunResult | None], Task],
+    on_result: Callable[[Task, RunResult], None],
+) -> None:
+    """Stop the running children, and hand over the results that finished meanwhile."""
+    stop.set()
+    pool.shutdown(wait=True, cancel_futures=True)
+    for future, task in pending.items():
+        if future.done() and not future.cancelled() and future.exception() is None:
+            _deliver(task, future, on_result)
 
 
 def _deliver(

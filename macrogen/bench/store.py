@@ -257,6 +257,32 @@ class Claim:
     stale_at: float
 
 
+def _writable(p: Path) -> Path:
+    """``p``, when a store may be created or written there."""
+    if p.exists() and p.is_dir():
+        raise InputError("expected a results store, found a directory", SourceLocation(str(p)))
+    if not p.parent.is_dir():
+        raise InputError("the directory of the store does not exist", SourceLocation(str(p)))
+    if p.exists() and not os.access(p, os.R_OK | os.W_OK):
+        raise InputError("cannot write the results store (permission denied)", _at(p))
+    return p
+
+
+def _claim_of(db: sqlite3.Connection, key: RunKey) -> Claim | None:
+    row = db.execute(
+        f"SELECT claimed_by, pid, host, token, claimed_at, stale_at FROM claims WHERE {_WHERE_KEY}",
+        key,
+    ).fetchone()
+    return None if row is None else Claim(*row)
+
+
+def _stale(claim: Claim, now: float, host: str) -> bool:
+    """Whether ``claim`` may be taken over: too old, or its process (on ``host``) gone."""
+    if now >= claim.stale_at:
+        return True
+    return claim.host == host and not _pid_alive(claim.pid)
+
+
 def _pid_alive(pid: int) -> bool:
     try:
         os.kill(pid, 0)
@@ -284,13 +310,7 @@ class Store:
     def create_or_open(cls, path: str | os.PathLike[str]) -> Store:
         """Open the store at ``path`` for writing, creating it (or migrating a version-1
         store) if needed, in one transaction."""
-        p = Path(path)
-        if p.exists() and p.is_dir():
-            raise InputError("expected a results store, found a directory", SourceLocation(str(p)))
-        if not p.parent.is_dir():
-            raise InputError("the directory of the store does not exist", SourceLocation(str(p)))
-        if p.exists() and not os.access(p, os.R_OK | os.W_OK):
-            raise InputError("cannot write the results store (permission denied)", _at(p))
+        p = _writable(Path(path))
         store = cls(_connect(p, f"file:{_uri_path(p)}?mode=rwc"), p)
         try:
             store._initialise()
@@ -330,68 +350,13 @@ class Store:
         with self._write():
             tables = _tables(self._db, self.path)
             if not tables:
-                self._create()
-            elif self._meta().get("schema_version") == "1":
-                self._migrate()
+                _create(self._db)
+            elif _meta(self._db, self.path).get("schema_version") == "1":
+                _migrate(self._db)
         self._check()
 
-    def _create(self) -> None:
-        created = datetime.now(UTC).isoformat(timespec="seconds")
-        for statement in _SCHEMA:
-            self._db.execute(statement)
-        self._db.executemany(
-            "INSERT INTO meta (key, value) VALUES (?, ?)",
-            [
-                ("application", APPLICATION),
-                ("schema_version", str(SCHEMA_VERSION)),
-                ("created", created),
-            ],
-        )
-
-    def _migrate(self) -> None:
-        """Version 1 to 2, inside the caller's transaction: ``family`` from the instance's
-        directory, ``links``/``angles``/``peak_rss_kib`` nullable, the ``claims`` table."""
-        shared = ", ".join(_V1_SHARED)
-        self._db.execute(_RUNS.format(name="runs_v2"))
-        self._db.execute(
-            f"INSERT INTO runs_v2 (id, {shared}, family) "
-            f"SELECT id, {shared}, {_V1_COLUMNS['family'].split(' AS ')[0]} FROM runs"
-        )
-        self._db.execute("DROP TABLE runs")
-        self._db.execute("ALTER TABLE runs_v2 RENAME TO runs")
-        for statement in _SCHEMA[3:]:  # the index and the claims
-            self._db.execute(statement)
-        migrated = datetime.now(UTC).isoformat(timespec="seconds")
-        self._db.execute("UPDATE meta SET value = ? WHERE key = 'schema_version'", ("2",))
-        self._db.execute(
-            "INSERT OR REPLACE INTO meta (key, value) VALUES ('migrated_from_1', ?)", (migrated,)
-        )
-
-    def _meta(self) -> dict[str, str]:
-        try:
-            return dict(self._db.execute("SELECT key, value FROM meta").fetchall())
-        except sqlite3.DatabaseError as exc:
-            raise InputError(f"not a macrogen results store ({exc})", _at(self.path)) from None
-
     def _check(self) -> None:
-        where = _at(self.path)
-        tables = _tables(self._db, self.path)
-        if "meta" not in tables:
-            raise InputError("not a macrogen results store (no meta table)", where)
-        meta = self._meta()
-        if meta.get("application") != APPLICATION:
-            raise InputError("not a macrogen results store", where)
-        version = meta.get("schema_version")
-        if version not in READABLE_VERSIONS:
-            raise InputError(
-                f"results store of schema version {version}, this macrogen reads versions "
-                f"{' and '.join(READABLE_VERSIONS)}",
-                where,
-            )
-        self.version = int(version)
-        needed = {"runs", "encoding_order"} | ({"claims"} if self.version >= 2 else set())
-        if not needed <= tables:
-            raise InputError("damaged macrogen results store (tables missing)", where)
+        self.version = _check_schema(self._db, self.path)
 
     def close(self) -> None:
         self._db.close()
@@ -468,8 +433,8 @@ class Store:
             row = db.execute(f"SELECT id FROM runs WHERE {_WHERE_KEY}", key).fetchone()
             if row is not None and row[0] != replaceable:
                 return False
-            held = self._claim_of(key)
-            if held is not None and held.token != self.token and not self._stale(held, now):
+            held = _claim_of(db, key)
+            if held is not None and held.token != self.token and not _stale(held, now, self.host):
                 return False
             db.execute(
                 f"INSERT OR REPLACE INTO claims ({', '.join(_KEY_COLUMNS)}, claimed_by, pid, "
@@ -492,19 +457,6 @@ class Store:
             return 0
         with self._write() as db:
             return db.execute("DELETE FROM claims WHERE token = ?", (self.token,)).rowcount
-
-    def _claim_of(self, key: RunKey) -> Claim | None:
-        row = self._db.execute(
-            "SELECT claimed_by, pid, host, token, claimed_at, stale_at FROM claims "
-            f"WHERE {_WHERE_KEY}",
-            key,
-        ).fetchone()
-        return None if row is None else Claim(*row)
-
-    def _stale(self, claim: Claim, now: float) -> bool:
-        if now >= claim.stale_at:
-            return True
-        return claim.host == self.host and not _pid_alive(claim.pid)
 
     # -- reading ---------------------------------------------------------------------------
 
@@ -538,6 +490,69 @@ class Store:
     def encoding_order(self) -> list[str]:
         rows = self._db.execute("SELECT name FROM encoding_order ORDER BY position, name")
         return [r[0] for r in rows]
+
+
+def _create(db: sqlite3.Connection) -> None:
+    created = datetime.now(UTC).isoformat(timespec="seconds")
+    for statement in _SCHEMA:
+        db.execute(statement)
+    db.executemany(
+        "INSERT INTO meta (key, value) VALUES (?, ?)",
+        [
+            ("application", APPLICATION),
+            ("schema_version", str(SCHEMA_VERSION)),
+            ("created", created),
+        ],
+    )
+
+
+def _migrate(db: sqlite3.Connection) -> None:
+    """Version 1 to 2, inside the caller's transaction: ``family`` from the instance's
+    directory, ``links``/``angles``/``peak_rss_kib`` nullable, the ``claims`` table."""
+    shared = ", ".join(_V1_SHARED)
+    db.execute(_RUNS.format(name="runs_v2"))
+    db.execute(
+        f"INSERT INTO runs_v2 (id, {shared}, family) "
+        f"SELECT id, {shared}, {_V1_COLUMNS['family'].split(' AS ')[0]} FROM runs"
+    )
+    db.execute("DROP TABLE runs")
+    db.execute("ALTER TABLE runs_v2 RENAME TO runs")
+    for statement in _SCHEMA[3:]:  # the index and the claims
+        db.execute(statement)
+    migrated = datetime.now(UTC).isoformat(timespec="seconds")
+    db.execute("UPDATE meta SET value = ? WHERE key = 'schema_version'", ("2",))
+    db.execute(
+        "INSERT OR REPLACE INTO meta (key, value) VALUES ('migrated_from_1', ?)", (migrated,)
+    )
+
+
+def _meta(db: sqlite3.Connection, path: Path) -> dict[str, str]:
+    try:
+        return dict(db.execute("SELECT key, value FROM meta").fetchall())
+    except sqlite3.DatabaseError as exc:
+        raise InputError(f"not a macrogen results store ({exc})", _at(path)) from None
+
+
+def _check_schema(db: sqlite3.Connection, path: Path) -> int:
+    """The schema version of the store ``db``, when it is a macrogen store this reads."""
+    where = _at(path)
+    tables = _tables(db, path)
+    if "meta" not in tables:
+        raise InputError("not a macrogen results store (no meta table)", where)
+    meta = _meta(db, path)
+    if meta.get("application") != APPLICATION:
+        raise InputError("not a macrogen results store", where)
+    version = meta.get("schema_version")
+    if version not in READABLE_VERSIONS:
+        raise InputError(
+            f"results store of schema version {version}, this macrogen reads versions "
+            f"{' and '.join(READABLE_VERSIONS)}",
+            where,
+        )
+    needed = {"runs", "encoding_order"} | ({"claims"} if int(version) >= 2 else set())
+    if not needed <= tables:
+        raise InputError("damaged macrogen results store (tables missing)", where)
+    return int(version)
 
 
 _TYPES: dict[str, tuple[type, ...]] = {

@@ -18,6 +18,7 @@ from macrogen.commands._options import MAX_HORIZON, integer, seconds
 from macrogen.domains import lower_bound
 from macrogen.errors import InputError, MacrogenError, SourceLocation
 from macrogen.fileio import Named, files_under, refuse_duplicates, refuse_overwriting, write_atomic
+from macrogen.model import Domain
 from macrogen.parse import load_domain
 from macrogen.plan import MODES, load_program
 from macrogen.spec import read_spec
@@ -225,6 +226,44 @@ def _refuse_misread_instances(encodings: list[str], files: list[str]) -> None:
         refuse_huge_horizon(files, [horizon])
 
 
+def _plans(
+    args: argparse.Namespace, domain: Domain, ground_on: str | None
+) -> tuple[list[PlanTrace] | None, list[str], str | None]:
+    """The plans to learn from (read, or solved first; ``None``: neither was given), the
+    notes on them, and the instance ground sizes are estimated on."""
+    if args.plans:
+        plans, notes = read_plans(args.plans, domain)
+        if not plans:
+            raise InputError(f"{', '.join(args.plans)}: no solved plan in the plan files")
+        return plans, notes, ground_on
+    if not args.instances:
+        return None, [], ground_on
+    files = instance_files(args.instances)
+    if ground_on is None:
+        ground_on = _ground_on(str(max(files, key=lambda f: f.stat().st_size)), [args.encoding])
+
+    def progress(instance: str, status: str) -> None:
+        if args.verbose:
+            print(f"% {instance}: {status}", file=sys.stderr)
+
+    plans, notes = solve_plans(
+        [args.encoding, *args.add],
+        args.instances,
+        timeout=args.timeout,
+        start_horizon=_start(args.start_horizon),
+        mode=args.mode,
+        save_dir=args.save_plans,
+        on_result=progress,
+        lower_bound=lower_bound,
+    )
+    if not plans:
+        raise InputError(
+            f"{', '.join(args.instances)}: no instance was solved within {args.timeout:g} s, "
+            "so there are no plans to learn from"
+        )
+    return plans, notes, ground_on
+
+
 def run(args: argparse.Namespace) -> int:
     if args.evaluate is not None and not (args.plans or args.instances):
         raise InputError("--evaluate scores macros on plans: give --plans or --instances")
@@ -237,39 +276,7 @@ def run(args: argparse.Namespace) -> int:
     ground_on: str | None = args.ground_on
     if ground_on is not None:
         ground_on = _ground_on(ground_on, [args.encoding])
-    plans: list[PlanTrace] | None = None
-    notes: list[str] = []
-    source = ""
-    if args.plans:
-        plans, notes = read_plans(args.plans, domain)
-        source = ", ".join(args.plans)
-        if not plans:
-            raise InputError(f"{source}: no solved plan in the plan files")
-    elif args.instances:
-        files = instance_files(args.instances)
-        if ground_on is None:
-            ground_on = _ground_on(str(max(files, key=lambda f: f.stat().st_size)), [args.encoding])
-
-        def progress(instance: str, status: str) -> None:
-            if args.verbose:
-                print(f"% {instance}: {status}", file=sys.stderr)
-
-        plans, notes = solve_plans(
-            [args.encoding, *args.add],
-            args.instances,
-            timeout=args.timeout,
-            start_horizon=_start(args.start_horizon),
-            mode=args.mode,
-            save_dir=args.save_plans,
-            on_result=progress,
-            lower_bound=lower_bound,
-        )
-        source = ", ".join(args.instances)
-        if not plans:
-            raise InputError(
-                f"{source}: no instance was solved within {args.timeout:g} s, so there are no "
-                "plans to learn from"
-            )
+    plans, notes, ground_on = _plans(args, domain, ground_on)
     if args.evaluate is not None:
         assert plans is not None  # --evaluate needs --plans or --instances, checked above
         result = evaluate(domain, plans, read_spec(args.evaluate), ground_on=ground_on)

@@ -27,35 +27,9 @@ def choice_rules(rd: Reading, k: Key) -> list[tuple[Rul, CondLit]]:
 
 def action_schema(rd: Reading, k: Key) -> ActionSchema:
     """The schema of action ``k`` from its choice rule (effects not yet read)."""
-    choices = choice_rules(rd, k)
-    if not choices:
-        raise ClassificationError(
-            f"%@action {k[0]}/{k[1]}: no choice rule chooses it (an action is chosen by "
-            f"'{{ {k[0]}(..,T) }} :- ...')",
-            rd.declared_at.get(k) or rd.first_location(),
-        )
-    if len(choices) > 1:
-        raise ClassificationError(
-            f"the action {k[0]}/{k[1]} is chosen by more than one choice rule (first at "
-            f"{choices[0][0].location}): write one choice rule per action",
-            choices[1][0].location,
-        )
-    r, element = choices[0]
-    head = element.lit.atom
-    if rd.offset(head) != 0:
-        raise ClassificationError(
-            f"the action {head} is chosen at another step than the state its choice rule "
-            "reads: macrogen reads an action at T from the state at T, with its effects "
-            "at T+1",
-            r.location,
-        )
+    r, element = _the_choice(rd, k)
     assert isinstance(r.rule.head, Choice)
-    if len(r.rule.head.elements) > 1:
-        raise ClassificationError(
-            f"the choice rule of {k[0]} chooses several atoms ({head_text(r.rule)}): "
-            "write one choice rule per action, and a constraint for how many may occur",
-            r.location,
-        )
+    head = element.lit.atom
     rd.set_role(r, Role.ACTION, k[0])
     params, eqs = _params(rd, head, r)
     body = (*element.condition, *r.rule.body)
@@ -92,6 +66,41 @@ def action_schema(rd: Reading, k: Key) -> ActionSchema:
         choice_upper=r.rule.head.upper,
         time_guard=tuple(guard),
     )
+
+
+def _the_choice(rd: Reading, k: Key) -> tuple[Rul, CondLit]:
+    """The one choice rule of action ``k`` and its element, when it is one the parser reads
+    (one atom chosen at the step of the state it reads)."""
+    choices = choice_rules(rd, k)
+    if not choices:
+        raise ClassificationError(
+            f"%@action {k[0]}/{k[1]}: no choice rule chooses it (an action is chosen by "
+            f"'{{ {k[0]}(..,T) }} :- ...')",
+            rd.declared_at.get(k) or rd.first_location(),
+        )
+    if len(choices) > 1:
+        raise ClassificationError(
+            f"the action {k[0]}/{k[1]} is chosen by more than one choice rule (first at "
+            f"{choices[0][0].location}): write one choice rule per action",
+            choices[1][0].location,
+        )
+    r, element = choices[0]
+    head = element.lit.atom
+    if rd.offset(head) != 0:
+        raise ClassificationError(
+            f"the action {head} is chosen at another step than the state its choice rule "
+            "reads: macrogen reads an action at T from the state at T, with its effects "
+            "at T+1",
+            r.location,
+        )
+    assert isinstance(r.rule.head, Choice)
+    if len(r.rule.head.elements) > 1:
+        raise ClassificationError(
+            f"the choice rule of {k[0]} chooses several atoms ({head_text(r.rule)}): "
+            "write one choice rule per action, and a constraint for how many may occur",
+            r.location,
+        )
+    return r, element
 
 
 def _params(rd: Reading, head: Atom, r: Rul) -> tuple[tuple[str, ...], list[Cmp]]:

@@ -147,29 +147,42 @@ def _aux_deletes(
                 if sub is not None:
                     out.extend(_aux_deletes(rd, schema, k, frame, fvars, sub, r, depth + 1))
             continue
-        rule, eqs = bind(rd, acts[0].atom, schema, r.rule)
-        rhead = rule.head
-        assert isinstance(rhead, Atom)
-        fmap: dict[str, Term] = {}
-        cond: list[BodyLit] = list(eqs)
-        for pa, ra in zip(pattern.args, rhead.args, strict=True):
-            if isinstance(pa, Var) and not pa.is_wild and pa.name in fvars:
-                if pa.name in fmap:
-                    cond.append(Cmp("=", fmap[pa.name], ra))
-                else:
-                    fmap[pa.name] = ra
-            elif isinstance(pa, Var):
-                continue
-            elif pa != ra:
-                cond.append(Cmp("=", ra, pa))
-        body = [
-            b for b in rule.body if not (isinstance(b, Lit) and b.sign == POS and key(b.atom) == k)
-        ]
-        cond.extend(condition(rd, body, r))
-        args = tuple(fmap[v] if v is not None and v in fmap else WILD for v in fvars)
-        eff = Effect(Atom(frame.fluent[0], args), tuple(cond), r.location, Via.AUX)
-        out.append(quantified(eff, schema.params))
+        out.append(_aux_delete(rd, schema, frame, fvars, pattern, r, acts[0].atom))
     return out
+
+
+def _aux_delete(
+    rd: Reading,
+    schema: ActionSchema,
+    frame: Frame,
+    fvars: list[str | None],
+    pattern: Atom,
+    r: Rul,
+    act: Atom,
+) -> Effect:
+    """The delete of ``frame``'s fluent by the action ``act`` of rule ``r``, which derives
+    the auxiliary ``pattern`` that the frame waits on."""
+    k = key(act)
+    rule, eqs = bind(rd, act, schema, r.rule)
+    rhead = rule.head
+    assert isinstance(rhead, Atom)
+    fmap: dict[str, Term] = {}
+    cond: list[BodyLit] = list(eqs)
+    for pa, ra in zip(pattern.args, rhead.args, strict=True):
+        if isinstance(pa, Var) and not pa.is_wild and pa.name in fvars:
+            if pa.name in fmap:
+                cond.append(Cmp("=", fmap[pa.name], ra))
+            else:
+                fmap[pa.name] = ra
+        elif isinstance(pa, Var):
+            continue
+        elif pa != ra:
+            cond.append(Cmp("=", ra, pa))
+    body = [b for b in rule.body if not (isinstance(b, Lit) and b.sign == POS and key(b.atom) == k)]
+    cond.extend(condition(rd, body, r))
+    args = tuple(fmap[v] if v is not None and v in fmap else WILD for v in fvars)
+    eff = Effect(Atom(frame.fluent[0], args), tuple(cond), r.location, Via.AUX)
+    return quantified(eff, schema.params)
 
 
 def _unify_into(pattern: Atom, head: Atom, inner: Atom) -> Atom | None:

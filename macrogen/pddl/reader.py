@@ -359,7 +359,7 @@ class _Reader:
             {Signature(p, n) for p, n in preds.items() if p not in changed}
             | {Signature(t, 1) for t in types if t != "object"}
         )
-        schemas = [self._settle(s, changed) for s in schemas]
+        schemas = [_settle(s, changed) for s in schemas]
         statements = [
             Statement(
                 Role.STATIC,
@@ -503,25 +503,26 @@ class _Reader:
         else:
             raise InputError(f"the effect '{f}' is not read", where)
 
-    def _settle(self, s: ActionSchema, changed: set[str]) -> ActionSchema:
-        """Preconditions on statics are static conditions; add effects whose condition reads
-        a fluent are conditional effects."""
 
-        def reads_state(e: Effect) -> bool:
-            return any(isinstance(c, Lit) and c.atom.pred in changed for c in e.condition)
+def _settle(s: ActionSchema, changed: set[str]) -> ActionSchema:
+    """Preconditions on statics are static conditions; add effects whose condition reads
+    a fluent are conditional effects."""
 
-        return ActionSchema(
-            name=s.name,
-            params=s.params,
-            static=(
-                *s.static,
-                *(Lit(a) for a in s.pre if a.pred not in changed),
-                *(Lit(a, NOT) for a in s.pre_neg if a.pred not in changed),
-            ),
-            pre=tuple(a for a in s.pre if a.pred in changed),
-            pre_neg=tuple(a for a in s.pre_neg if a.pred in changed),
-            add=tuple(e for e in s.add if not reads_state(e)),
-            delete=s.delete,
-            conditional=tuple(e for e in s.add if reads_state(e)),
-            location=s.location,
-        )
+    def reads_state(e: Effect) -> bool:
+        return any(isinstance(c, Lit) and c.atom.pred in changed for c in e.condition)
+
+    return ActionSchema(
+        name=s.name,
+        params=s.params,
+        static=(
+            *s.static,
+            *(Lit(a) for a in s.pre if a.pred not in changed),
+            *(Lit(a, NOT) for a in s.pre_neg if a.pred not in changed),
+        ),
+        pre=tuple(a for a in s.pre if a.pred in changed),
+        pre_neg=tuple(a for a in s.pre_neg if a.pred in changed),
+        add=tuple(e for e in s.add if not reads_state(e)),
+        delete=s.delete,
+        conditional=tuple(e for e in s.add if reads_state(e)),
+        location=s.location,
+    )

@@ -88,12 +88,7 @@ def plan(
     replay a macro plan's expansion (the checker compares expansions itself). ``knowledge``
     loads the knowledge files of a shipped model beside an encoding that is one
     (:mod:`.knowledge`); ``stats["knowledge"]`` says which were added and why."""
-    if mode not in MODES:
-        raise InputError(f"unknown mode '{mode}' (expected one of {', '.join(MODES)})")
-    if threads < 1:
-        raise InputError("threads must be at least 1")
-    if timeout is not None and not timeout > 0:
-        raise InputError(f"the timeout must be positive, not {timeout:g}")
+    _check_arguments(mode, threads, timeout)
     deadline = Deadline(timeout)
     known = _knowledge(encoding, constants) if knowledge and program is None else None
     if known is not None and known.files:
@@ -114,6 +109,65 @@ def plan(
             )
     except Expired:
         found = Found("timeout")
+    stats = _stats(prog, found, (mode, satisficing, start), known, guidance, deadline)
+    if found.status != "sat":
+        status = PlanStatus.TIMEOUT if found.status == "timeout" else PlanStatus.NO_PLAN
+        return Plan(status, False, None, (), _finish(stats, deadline), lower, None)
+    optimal_ = not satisficing and (start == 0 or start_horizon == "auto")
+    how = (satisficing, optimal_, lower, replay_macros)
+    return _solved(prog, found, options, stats, deadline, how)
+
+
+def _solved(
+    prog: Program,
+    found: Found,
+    options: list[str],
+    stats: dict[str, Any],
+    deadline: Deadline,
+    how: tuple[bool, bool, int | None, bool],
+) -> Plan:
+    """The plan found, replayed on the encoding; ``how`` is (satisficing, optimal if not
+    satisficing, the lower bound, whether to replay the macros' expansion)."""
+    satisficing, optimal_, lower, replay_macros = how
+    h = found.horizon
+    assert h is not None
+    steps = read_plan(prog, found.atoms, h)
+    values = [o for i, o in enumerate(options) if i and options[i - 1] == "-c"]
+    set_constants = [x for c in values for x in ("-c", c)]
+    replay(prog, _atoms_of(prog, found, h), h, set_constants)
+    stats["expansion_replayed"] = (
+        replay_macros and bool(prog.macros) and replay_expansion(prog, steps, set_constants)
+    )
+    if satisficing:
+        steps = compress(steps)
+    length = len({s.step for s in steps})
+    if satisficing and lower is not None and length == lower:
+        optimal_ = True
+    stats["expanded_length"] = sum(1 if s.expands_to is None else len(s.expands_to) for s in steps)
+    return Plan(
+        PlanStatus.SOLVED, optimal_, length, tuple(steps), _finish(stats, deadline), lower, h
+    )
+
+
+def _check_arguments(mode: str, threads: int, timeout: float | None) -> None:
+    if mode not in MODES:
+        raise InputError(f"unknown mode '{mode}' (expected one of {', '.join(MODES)})")
+    if threads < 1:
+        raise InputError("threads must be at least 1")
+    if timeout is not None and not timeout > 0:
+        raise InputError(f"the timeout must be positive, not {timeout:g}")
+
+
+def _stats(
+    prog: Program,
+    found: Found,
+    how: tuple[str, bool, int],
+    known: Knowledge | None,
+    guidance: str,
+    deadline: Deadline,
+) -> dict[str, Any]:
+    """What the search did: ``how`` is (the mode, satisficing, the start horizon)."""
+    mode, satisficing, start = how
     stats: dict[str, Any] = {
         "ground_s": round(deadline.ground_s, 4),
         "solve_s": round(deadline.solve_s, 4),
@@ -132,28 +186,7 @@ def plan(
     if guidance:
         assert known is not None and known.guidance is not None
         stats["knowledge"]["guidance"] = Path(known.guidance).name
-    if found.status != "sat":
-        status = PlanStatus.TIMEOUT if found.status == "timeout" else PlanStatus.NO_PLAN
-        return Plan(status, False, None, (), _finish(stats, deadline), lower, None)
-    h = found.horizon
-    assert h is not None
-    steps = read_plan(prog, found.atoms, h)
-    values = [o for i, o in enumerate(options) if i and options[i - 1] == "-c"]
-    set_constants = [x for c in values for x in ("-c", c)]
-    replay(prog, _atoms_of(prog, found, h), h, set_constants)
-    stats["expansion_replayed"] = (
-        replay_macros and bool(prog.macros) and replay_expansion(prog, steps, set_constants)
-    )
-    if satisficing:
-        steps = compress(steps)
-    length = len({s.step for s in steps})
-    optimal_ = not satisficing and (start == 0 or start_horizon == "auto")
-    if satisficing and lower is not None and length == lower:
-        optimal_ = True
-    stats["expanded_length"] = sum(1 if s.expands_to is None else len(s.expands_to) for s in steps)
-    return Plan(
-        PlanStatus.SOLVED, optimal_, length, tuple(steps), _finish(stats, deadline), lower, h
-    )
+    return stats
 
 
 def _files(paths: str | Path | Sequence[str | Path]) -> list[str | Path]:
