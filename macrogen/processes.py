@@ -22,8 +22,6 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
-import ctypes.util
-import multiprocessing
 import os
 import pickle
 import resource
@@ -34,13 +32,15 @@ import threading
 import time
 import traceback
 from collections.abc import Callable, Iterator
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from types import FrameType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from macrogen.errors import MacrogenError
 from macrogen.memory import peak_rss_kib
+
+if TYPE_CHECKING:  # imported where a pool is made: a plan never needs multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
 
 __all__ = [
     "HARD_STOP_S",
@@ -161,7 +161,9 @@ def _load_prctl() -> Callable[..., int] | None:
     if not sys.platform.startswith("linux"):
         return None
     try:
-        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+        # the process's own symbols (libc's among them): no ctypes.util.find_library, whose
+        # import and ldconfig call cost more than the rest of a plan's start-up
+        libc = ctypes.CDLL(None, use_errno=True)
         prctl: Callable[..., int] = libc.prctl
     except (OSError, AttributeError):
         return None
@@ -197,6 +199,9 @@ def worker_pool(max_workers: int) -> Iterator[ProcessPoolExecutor]:
     """A :class:`ProcessPoolExecutor` whose workers die with this process; when the block
     raises (an error, Ctrl-C, SIGTERM), the queued calls are cancelled and the workers killed
     at once rather than waited for."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
     before = set(multiprocessing.active_children())
     pool = ProcessPoolExecutor(
         max_workers=max_workers, initializer=_worker_start, initargs=(os.getpid(),)

@@ -26,9 +26,16 @@ NOT_FOR_PLANNING = (
     "macrogen.bench",
     "macrogen.report",
     "macrogen.mutants",
+    "macrogen.spec",  # the macro language: only for an encoding with %@macro directives
+    "macrogen.parse.domain",  # the reader of action schemas: planning needs the dialects
+    "macrogen.domains.articulated.generator",
+    "macrogen.domains.articulated.search",
     "networkx",
     "matplotlib",
     "tqdm",
+    "lark",
+    "multiprocessing",
+    "concurrent.futures",
 )
 
 
@@ -69,6 +76,24 @@ def test_planning_loads_no_other_stage(tmp_path: Path) -> None:
         }
         wrong = {m for m in loaded for n in NOT_FOR_PLANNING if m == n or m.startswith(n + ".")}
         assert not wrong, argv
+
+
+def test_planning_in_this_process_loads_no_other_stage(tmp_path: Path) -> None:
+    # `macrogen plan` plans in a forked child: what the planning itself loads, in process
+    from macrogen.domains import articulated as A
+
+    ((_, inst),) = A.generate("extended", [3], [4], 1, 1)
+    path = tmp_path / "i.lp"
+    path.write_text(A.write_instance(inst))
+    code = (
+        "from macrogen.domains import find_plugin\nfrom macrogen.plan import plan\n"
+        f"bound = find_plugin({str(path)!r}).lower_bound\n"
+        f"assert plan({SAES!r}, {str(path)!r}, start_horizon='auto', lower_bound=bound).solved"
+    )
+    loaded = loaded_after(code)
+    assert "macrogen.domains.articulated.optima" in loaded  # the bound was asked for
+    wrong = {m for m in loaded for n in NOT_FOR_PLANNING if m == n or m.startswith(n + ".")}
+    assert not wrong
 
 
 def test_the_help_lines_are_the_commands_own() -> None:

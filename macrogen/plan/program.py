@@ -72,9 +72,12 @@ def load_program(
     if not any(s.kind != "program" for s in original.statements if s.location.file in enc):
         raise InputError("the encoding holds no rules", SourceLocation(enc[0]))
     check_safety(original, [f for f in encoding_files if f in original.raw])
-    from macrogen.spec import macro_directives  # the macro language is only needed here
+    macros: dict[str, Expansion] = {}
+    if any(d.kind == "macro" for d in original.directives):
+        # the macro language (lark) only for a macro encoding: not a cost of every plan
+        from macrogen.spec import macro_directives
 
-    macros = macro_directives(original)
+        macros = macro_directives(original)
     extra = {(m.name, len(m.params) + 1) for m in macros.values()}
     parsed, convention = normalize(original, dialects, lambda p: analyse(p, extra))
     tm = analyse(parsed, extra)

@@ -22,7 +22,6 @@ from macrogen.domains.articulated.instance import (
 )
 from macrogen.domains.articulated.io import check_text, parse_instance
 from macrogen.domains.articulated.optima import instance_lower_bound, optimum
-from macrogen.domains.articulated.replay import replay_file
 from macrogen.domains.articulated.states import (
     EXTENDED_ACTIONS,
     SIMPLE_ACTIONS,
@@ -152,6 +151,8 @@ class ArticulatedPlugin:
         return optimum(self.read(path))
 
     def replay(self, path: str, plan_path: str) -> PlanCheck:
+        from macrogen.domains.articulated.replay import replay_file  # plan files: not for a plan
+
         return replay_file(self.read(path), plan_path)
 
     def draw(self, path: str, plan_path: str | None, out: str) -> int:
