@@ -660,7 +660,9 @@ class Role(StrEnum):
     EXTERNAL = "external"
     DEFINED = "defined"
     UNUSED = "unused"  # derives a predicate that nothing reads: no part of any action
-    OTHER = "other"  # anything else clingo reads (#minimize, #heuristic, ...): kept as written
+    # #minimize, #heuristic, #project: they choose among answer sets, never change which exist
+    PASSING = "passing"
+    OTHER = "other"  # anything else clingo reads (#edge, theory atoms, ...): kept as written
 
 
 @dataclass(frozen=True)

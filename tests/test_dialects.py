@@ -216,7 +216,7 @@ def test_minimize_and_heuristic_pass_through(tmp_path: Path) -> None:
     out.write_text(text)
     assert check(str(enc), str(out), [BALLS], depth=1).exit_status in (0, 4)
     roles = {s.role for s in load_domain(str(enc)).statements}
-    assert Role.OTHER in roles
+    assert Role.PASSING in roles  # they choose among answer sets: no part of the dynamics
 
 
 def test_an_unknown_dialect_is_refused() -> None:

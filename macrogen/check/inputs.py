@@ -1,5 +1,6 @@
 """The inputs of a check: the instance files, each encoding split by role (core, initial
-state, goal), each instance without the rules that give fluents."""
+state, goal: the parser's classification, :mod:`macrogen.parse.phases`), each instance
+without the rules that give fluents."""
 
 from __future__ import annotations
 
@@ -13,10 +14,11 @@ import clingo.ast as A
 
 from macrogen.asp import PASSING_KINDS, SourceStatement, parse_program
 from macrogen.errors import InputError, SourceLocation
-from macrogen.model import Atom, Expansion, Num
+from macrogen.model import Atom, Domain, Expansion, Num
 from macrogen.parse.dialects import Convention, apply
-from macrogen.plan import Program, load_program
-from macrogen.timing import TimeModel, atoms_of, key, offset_in
+from macrogen.parse.phases import domain_parts, program_parts
+from macrogen.plan import load_program
+from macrogen.timing import TimeModel, key
 
 __all__ = ["Encoding", "Fluent", "Instance", "instance_paths", "read_encoding", "read_instance"]
 
@@ -103,11 +105,14 @@ def _head_key(stm: SourceStatement) -> tuple[str, int] | None:
     return found[0] if found else None
 
 
-def read_encoding(files: Sequence[str], instance: str, fluents: set[tuple[str, int]]) -> Encoding:
+def read_encoding(files: Sequence[str], instance: str, domain: Domain | None) -> Encoding:
+    """An encoding for checking: its time model and convention read with ``instance`` (which
+    may hold its horizon), its text split by the roles of ``domain`` (its reading by the
+    parser), or, for an encoding the parser cannot read (``None``), by the parser's light
+    classification from the time model alone (:mod:`macrogen.parse.phases`)."""
     program = load_program(list(files), [instance])
     tm = program.tm
     assert tm.horizon is not None
-    own = set(program.encoding_files)
     actions: dict[str, int] = {}
     for (name, arity), pos in program.actions.items():
         if pos != arity - 1:
@@ -116,55 +121,21 @@ def read_encoding(files: Sequence[str], instance: str, fluents: set[tuple[str, i
                 SourceLocation(files[0]),
             )
         actions[name] = arity - 1
-    core: list[str] = []
-    initial: list[str] = []
-    goal: list[str] = []
-    for i, s in enumerate(program.parsed.statements):
-        if s.location.file not in own or s.kind in ("program", "dropped"):
-            continue
-        if s.kind in PASSING_KINDS:
-            continue  # #show, #minimize, #heuristic: they choose among answer sets, not which
-        text = s.internal_text.rstrip()
-        if not text:
-            continue
-        role = _role(s, i, program, fluents)
-        {"goal": goal, "initial": initial}.get(role, core).append(text)
+    if domain is not None:
+        parts = domain_parts(domain)
+    else:
+        parts = program_parts(program.parsed, tm, set(program.encoding_files))
     return Encoding(
         tuple(files),
         tm.horizon,
         actions,
-        "\n".join(core) + "\n",
-        "\n".join(initial) + "\n",
-        "\n".join(goal) + "\n",
+        parts.core,
+        parts.initial,
+        parts.goal,
         dict(program.macros),
         program.convention,
         tm,
     )
-
-
-def _role(s: SourceStatement, i: int, program: Program, fluents: set[tuple[str, int]]) -> str:
-    """``goal`` (a constraint on the horizon only), ``initial`` (a fluent at a fixed time) or
-    ``core``."""
-    rule = s.rule
-    if rule is None:
-        return "core"
-    tm = program.tm
-    var = tm.rule_var.get(i)
-    refs = []
-    for atom, _ in atoms_of(rule):
-        pos = tm.positions.get(key(atom))
-        if pos is None or pos >= len(atom.args):
-            continue
-        refs.append((atom, offset_in(atom.args[pos], var, tm)))
-    if rule.head is None:
-        if refs and all(r is not None and (r.horizon or r.absolute is not None) for _, r in refs):
-            return "goal"
-        return "core"
-    if isinstance(rule.head, Atom) and key(rule.head) in fluents:
-        head_ref = next((r for a, r in refs if a is rule.head), None)
-        if head_ref is not None and head_ref.absolute is not None:
-            return "initial"
-    return "core"
 
 
 @dataclass

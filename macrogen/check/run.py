@@ -175,14 +175,13 @@ def prepare(
     fluents = tuple(Fluent(f.name, f.arity - 1, f.negated) for f in domain.fluents)
     if not fluents:
         raise InputError("the base encoding has no fluents", SourceLocation(base_files[0]))
-    keys = {(f.name, f.arity + 1) for f in fluents}
-    base = read_encoding(base_files, first_instance, keys)
-    macro = read_encoding(macro_files, first_instance, keys)
     try:
         macro_domain: Domain | None = load_domain(list(macro_files))
         unread = ""
     except MacrogenError as err:
         macro_domain, unread = None, f"the parser cannot read the macro encoding: {err}"
+    base = read_encoding(base_files, first_instance, domain)
+    macro = read_encoding(macro_files, first_instance, macro_domain)
     maps = macro_maps(
         domain, base.actions, macro.actions, macro.macros, spec, macro_domain, allow_unused=True
     )

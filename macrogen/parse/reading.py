@@ -112,17 +112,6 @@ class Reading:
     def is_action(self, atom: Atom) -> bool:
         return key(atom) in self.tm.actions
 
-    def at_fixed_time(self, rule: Rule) -> bool:
-        """Every time-indexed atom of ``rule`` is at a fixed time (a number or the horizon)."""
-        for a, _ in atoms_of(rule):
-            pos = self.tm.positions.get(key(a))
-            if pos is None:
-                continue
-            ref = offset_in(a.args[pos], None, self.tm)
-            if ref is None or not (ref.horizon or ref.absolute is not None):
-                return False
-        return True
-
     def horizon_only(self, rule: Rule) -> bool:
         """Every time-indexed atom of ``rule`` (time variable ``T``) is at a fixed time."""
         for a, _ in atoms_of(rule):

@@ -9,10 +9,13 @@ from __future__ import annotations
 
 from macrogen.errors import ClassificationError, SourceLocation
 from macrogen.model import Agg, Atom, Choice, Role, Rule
-from macrogen.parse.reading import Reading
+from macrogen.parse.phases import Phase, rule_phase
+from macrogen.parse.reading import TIME, Reading
 from macrogen.parse.rules import head_text
 from macrogen.timing import ACTION, Key, key
 from macrogen.walk import atoms_of, cmp_free
+
+_ROLE_OF_PHASE = {Phase.INITIAL: Role.INITIAL, Phase.GOAL: Role.GOAL}
 
 
 def classify_rest(rd: Reading) -> None:
@@ -43,13 +46,14 @@ def _role(rd: Reading, rule: Rule, timed: bool, location: SourceLocation) -> Rol
     if not timed:
         return Role.STATIC
     head = rule.head
+    phase = rule_phase(rule, TIME, rd.tm)  # the initial state and the goal (.phases)
     if head is None:
-        if rd.horizon_only(rule):
-            return Role.INITIAL if _at_start(rd, rule) else Role.GOAL
+        if phase != Phase.CORE:
+            return _ROLE_OF_PHASE[phase]
         if lists_actions(rd, rule):
             return Role.CONCURRENCY
         return Role.CONSTRAINT
-    if isinstance(head, Choice) and _at_start(rd, rule):
+    if isinstance(head, Choice) and phase == Phase.INITIAL:
         return Role.INITIAL  # the initial state chosen, constraints to pick it
     if isinstance(head, Choice):
         raise ClassificationError(
@@ -64,8 +68,7 @@ def _role(rd: Reading, rule: Rule, timed: bool, location: SourceLocation) -> Rol
             f"{head} has no time step but is derived from time-indexed atoms", location
         )
     off = rd.offset(head)
-    ref = rd.ref(head)
-    if ref is not None and ref.absolute == 0:
+    if phase == Phase.INITIAL:
         return Role.INITIAL
     if off == 1:
         if rd.tm.levels.get(hk) == ACTION:
@@ -81,12 +84,6 @@ def _role(rd: Reading, rule: Rule, timed: bool, location: SourceLocation) -> Rol
     raise ClassificationError(
         f"cannot classify this rule: {head} is neither at T nor at T+1", location
     )
-
-
-def _at_start(rd: Reading, rule: Rule) -> bool:
-    """Every time-indexed atom of ``rule`` is at time 0."""
-    refs = [rd.ref(a) for a, _ in atoms_of(rule) if rd.is_timed(a)]
-    return bool(refs) and all(r is not None and r.absolute == 0 for r in refs)
 
 
 def lists_actions(rd: Reading, rule: Rule) -> bool:

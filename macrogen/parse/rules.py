@@ -8,6 +8,7 @@ static text otherwise.
 
 from __future__ import annotations
 
+from macrogen.asp import PASSING_KINDS
 from macrogen.errors import ClassificationError
 from macrogen.model import (
     Agg,
@@ -26,6 +27,7 @@ from macrogen.model import (
     plus,
     simplify,
 )
+from macrogen.parse.phases import Phase, pooled_phase
 from macrogen.parse.reading import TIME, Reading, Rul
 from macrogen.timing import key
 from macrogen.walk import atoms_of, fresh_name, lit_vars, rename_rule, rule_vars, subst_term
@@ -36,6 +38,7 @@ _KIND_ROLE = {
     "show": Role.SHOW,
     "external": Role.EXTERNAL,
     "defined": Role.DEFINED,
+    **{kind: Role.PASSING for kind in PASSING_KINDS - {"show"}},
 }
 
 
@@ -54,9 +57,10 @@ def collect_rules(rd: Reading) -> None:
             continue
         if s.raw or s.rule is None:
             timed = [k for k in s.predicates if k in rd.tm.positions]
-            if timed and s.alternatives and all(map(rd.at_fixed_time, s.alternatives)):
+            pooled = pooled_phase(s, rd.tm)
+            if pooled is not None:
                 # pooled facts of the initial state or the goal: `at((a;b),0).`
-                rd.roles[i] = Role.INITIAL if s.alternatives[0].head else Role.GOAL
+                rd.roles[i] = Role.INITIAL if pooled == Phase.INITIAL else Role.GOAL
                 continue
             if timed:
                 raise ClassificationError(

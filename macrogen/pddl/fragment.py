@@ -59,6 +59,10 @@ _WHAT = {
 }
 
 
+# what clingo reads that the model does not: #minimize, #heuristic, #project, theory atoms
+_RAW = (Role.PASSING, Role.OTHER)
+
+
 def const_names(domain: Domain) -> frozenset[str]:
     """The ``#const`` names of the encoding (clingo evaluates them: they are no objects)."""
     names: set[str] = set()
@@ -81,9 +85,9 @@ def check_fragment(domain: Domain) -> None:
         if s.role in (Role.CONCURRENCY, Role.CONSTRAINT) and _one_per_step(domain, s.rule):
             one_per_step = True
             continue
-        if s.role == Role.OTHER and s.internal_text.lstrip().startswith(("#heuristic", "#show")):
+        if s.role in _RAW and s.internal_text.lstrip().startswith(("#heuristic", "#show")):
             continue
-        if s.role == Role.OTHER:
+        if s.role in _RAW:
             raise InputError(
                 f"'{_short(s.text)}' has no PDDL form (it changes which plans clingo "
                 "returns); docs/pddl.md",
