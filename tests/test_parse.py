@@ -1555,3 +1555,30 @@ def test_generated_encodings_without_a_rule_raise_only_macrogen_errors(
     lines = render(d).splitlines()
     drop = data.draw(st.integers(0, len(lines) - 1))
     _only_macrogen_errors("\n".join(lines[:drop] + lines[drop + 1 :]))
+
+
+@pytest.mark.parametrize(
+    "encoding",
+    [
+        "encodings/base/saes.lp",
+        "encodings/base/standard.lp",
+        "encodings/generated/maes.lp",
+        "encodings/generated/maes.incremental.lp",
+    ],
+)
+def test_the_light_split_by_time_is_the_readers(encoding: str, tmp_path: Path) -> None:
+    # the split the checker uses for an encoding the reader refuses (time model only) is the
+    # one the reader's roles give, where the reader can read it
+    from macrogen.domains import articulated as A
+    from macrogen.parse.phases import domain_parts, program_parts
+    from macrogen.plan import load_program
+
+    ((_, inst),) = A.generate("extended", [3], [4], 1, 2)
+    path = tmp_path / "i.lp"
+    path.write_text(A.write_instance(inst))
+    root = Path(__file__).resolve().parent.parent
+    program = load_program(str(root / encoding), [str(path)])
+    light = program_parts(program.parsed, program.tm, set(program.encoding_files))
+    read = domain_parts(load_domain(str(root / encoding)))
+    assert light == read
+    assert ":-" in read.goal  # the goal is a constraint at the horizon
