@@ -62,10 +62,8 @@ def suggest(
     or dominated (same steps, no more occurrences or links, no smaller ground size or arity
     than another) is dropped, with the reason in :attr:`Suggestions.dropped`.
 
-    With ``iterated`` (from plans), the plans' spans of up to ``max_length`` runs of one
-    action each are candidates too, however many steps they have (a whole session with its
-    rotations), and a suggestion with a run is written with powers (``changeAngle^3``) when
-    that form composes to the same macro (:mod:`macrogen.suggest.iterated`).
+    With ``iterated``, spans of up to ``max_length`` runs of one action are candidates too,
+    written with powers when that composes the same (:mod:`macrogen.suggest.iterated`).
     """
     _check_options(plans, max_length, max_arity, min_count, top, rank)
     dropped: list[Dropped] = []

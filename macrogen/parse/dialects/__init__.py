@@ -92,6 +92,25 @@ class Convention:
         return ", ".join(self.names) or "internal"
 
 
+def _one_shot_and_pinned(
+    parsed: Parsed, allowed: set[str], find: Callable[[Parsed], TimeModel]
+) -> tuple[Parsed, MultiShot | None, tuple[inertia.Pinned, ...]]:
+    """The first two readings: a multi-shot program as one shot (incmode), and inertia
+    written as a choice rule as its frame axiom (inertia)."""
+    multishot = None
+    if is_multishot(parsed):
+        if "incmode" not in allowed:
+            raise ClassificationError(
+                "a multi-shot program (#program step/check): read it with the incmode dialect",
+                _first(parsed),
+            )
+        parsed, multishot = to_one_shot(parsed)
+    pinned: tuple[inertia.Pinned, ...] = ()
+    if "inertia" in allowed:
+        parsed, pinned = inertia.read_choice_inertia(parsed, find(parsed))
+    return parsed, multishot, pinned
+
+
 def normalize(
     parsed: Parsed,
     names: Collection[str] | None = None,
@@ -104,20 +123,8 @@ def normalize(
     if unknown:
         raise InputError(f"unknown dialect {sorted(unknown)[0]!r} (known: {', '.join(DIALECTS)})")
     find = analyse or time_model
-    multishot = None
-    if is_multishot(parsed):
-        if "incmode" not in allowed:
-            raise ClassificationError(
-                "a multi-shot program (#program step/check): read it with the incmode dialect",
-                _first(parsed),
-            )
-        parsed, multishot = to_one_shot(parsed)
+    parsed, multishot, pinned = _one_shot_and_pinned(parsed, allowed, find)
     tm = find(parsed)
-    pinned: tuple[inertia.Pinned, ...] = ()
-    if "inertia" in allowed:
-        parsed, pinned = inertia.read_choice_inertia(parsed, tm)
-        if pinned:
-            tm = find(parsed)
     moved: timearg.Moved = ()
     if "timearg" in allowed:
         moved = timearg.moved_predicates(tm)
