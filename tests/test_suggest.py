@@ -381,6 +381,28 @@ def test_static_matches(saes) -> None:
     }
 
 
+def test_static_matches_of_unrelated_parameters_multiply(saes) -> None:
+    # two sessions at joints that nothing relates: counted per group of related parameters,
+    # the product is the count of one rule over all of them (clingo, grounded here)
+    import clingo
+
+    instance = INSTANCES / "instance_01.lp"
+    (spec,) = parse_spec(
+        "macro m = take_links_to_move ; changeAngle ; release_links ; move_link_to_central ; "
+        "take_links_to_move(L3,L4,J3,G3,G4)."
+    )
+    schema = compose(saes, spec).macro.schema
+    (size,) = static_matches(saes, [schema], instance).values()
+    ctl = clingo.Control(["-c", "timemax=1", "--warn=none"])
+    ctl.load(SAES)
+    ctl.load(str(instance))
+    statics = ", ".join(str(s) for s in schema.static)
+    ctl.add("base", [], f"joint_count({','.join(schema.params)}) :- {statics}.")
+    ctl.ground([("base", [])])
+    joint = sum(1 for _ in ctl.symbolic_atoms.by_signature("joint_count", len(schema.params)))
+    assert size == joint > 0
+
+
 def test_min_count_and_max_arity(saes, saes_plans) -> None:
     none = suggest(saes, saes_plans, min_count=1000)
     assert not none.suggestions

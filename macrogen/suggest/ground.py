@@ -73,17 +73,21 @@ def static_matches(
     per schema.
     """
     rules: list[str] = []
-    counted: dict[str, tuple[str, int]] = {}
+    counted: dict[str, list[tuple[str, int]]] = {}
     out: dict[str, int | None] = {}
     for k, schema in enumerate(schemas):
         keep, bound = _bound_vars(list(schema.static))
         if not set(schema.params) <= bound:
             out[schema.name] = None
             continue
-        pred = f"{TEMP}count_{k}"
-        head = Atom(pred, tuple(Var(p) for p in schema.params))
-        rules.append(str(Rule(head, tuple(keep))))
-        counted[schema.name] = (pred, len(schema.params))
+        # one counting rule per group of conditions that share variables: the count is their
+        # product, and parameters that nothing relates are never grounded together (a long
+        # macro's tuples would otherwise be the product of every parameter's values)
+        counted[schema.name] = []
+        for j, (params, lits) in enumerate(_independent(schema.params, keep)):
+            pred = f"{TEMP}count_{k}_{j}"
+            rules.append(str(Rule(Atom(pred, tuple(Var(p) for p in params)), tuple(lits))))
+            counted[schema.name].append((pred, len(params)))
     if not counted:
         return out
     messages = Messages()
@@ -97,8 +101,38 @@ def static_matches(
         ground(ctl, [("base", [])], Deadline(None), messages)
     except (RuntimeError, EncodingSyntaxError):  # loading fails in clingo, grounding in ground
         raise _failure(messages, instance) from None
-    for name, (pred, arity) in counted.items():
-        out[name] = sum(1 for _ in ctl.symbolic_atoms.by_signature(pred, arity))
+    for name, parts in counted.items():
+        total = 1
+        for pred, arity in parts:
+            total *= sum(1 for _ in ctl.symbolic_atoms.by_signature(pred, arity))
+        out[name] = total
+    return out
+
+
+def _independent(
+    params: Sequence[str], lits: Sequence[BodyLit]
+) -> list[tuple[list[str], list[BodyLit]]]:
+    """``lits`` in groups that share no variable, each with the parameters it holds (in
+    ``params``' order); a literal without variables is a group of its own."""
+    parent: dict[str, str] = {}
+
+    def root(v: str) -> str:
+        while parent.setdefault(v, v) != v:
+            v = parent[v]
+        return v
+
+    for b in lits:
+        vs = sorted(b.vars())
+        for v in vs[1:]:
+            parent[root(v)] = root(vs[0])
+    groups: dict[str, list[BodyLit]] = {}
+    for i, b in enumerate(lits):
+        vs = sorted(b.vars())
+        groups.setdefault(root(vs[0]) if vs else f" {i}", []).append(b)
+    out = []
+    for r, group in groups.items():
+        held = [p for p in params if p in parent and root(p) == r]
+        out.append((held, group))
     return out
 
 
