@@ -438,6 +438,32 @@ def test_fd_on_generated_objects_matches_clingo(
 
 
 @needs_fd
+@pytest.mark.parametrize("model", ["extended", "simple"])
+def test_pddl_of_the_articulated_models_round_trips_under_fd(
+    generated: dict[str, str], model: str
+) -> None:
+    """PDDL -> schemas -> PDDL: the exported domain read into schemas and written again plans
+    the exported problem at the same optimal length under Fast Downward as the export itself,
+    and as clingo on the encoding."""
+    from macrogen.pddl.fd import config, run_fd
+    from macrogen.pddl.writer import schemas_domain_text
+
+    encoding = SAES if model == "extended" else STANDARD
+    x = export_encoding([encoding], [generated[model]])
+    assert x.problem_text is not None
+    source = read_pddl_text(x.domain_text, "exported.pddl")
+    again = schemas_domain_text(source, source.domain.actions)
+    assert read_pddl_text(again, "again.pddl").domain.actions == source.domain.actions
+    lengths = []
+    for domain in (x.domain_text, again):
+        done = run_fd(domain, x.problem_text, config("hmax"), timeout=120)
+        assert done.status == "solved" and done.plan is not None
+        lengths.append(sum(1 for line in done.plan.splitlines() if line.startswith("(")))
+    clingo_plan = plan([encoding], [generated[model]], knowledge=True, start_horizon=0)
+    assert lengths == [clingo_plan.length] * 2
+
+
+@needs_fd
 def test_fd_macro_plan_expands_and_replays(
     capsys: pytest.CaptureFixture[str], generated: dict[str, str]
 ) -> None:
