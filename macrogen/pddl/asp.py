@@ -18,11 +18,11 @@ from collections.abc import Iterable
 from pddl.core import Problem
 from pddl.logic.base import And, Not
 from pddl.logic.predicates import EqualTo, Predicate
-from pddl.parser.problem import ProblemParser
 
 from macrogen.errors import InputError, SourceLocation
 from macrogen.fileio import read_text
 from macrogen.model import NOT, ActionSchema, Atom, BodyLit, Cmp, Effect, Lit, Sym, Term, Var
+from macrogen.pddl.parsers import problem_parser
 from macrogen.pddl.reader import PddlSource, clingo_name, parse_guarded
 
 __all__ = ["domain_asp", "problem_asp", "problem_asp_text"]
@@ -136,7 +136,7 @@ def problem_asp(source: PddlSource, path: str) -> str:
 
 def problem_asp_text(source: PddlSource, text: str, path: str) -> str:
     """:func:`problem_asp` of the problem's text."""
-    problem: Problem = parse_guarded(ProblemParser(), text, path)
+    problem: Problem = parse_guarded(problem_parser(), text, path)
     where = SourceLocation(path, 1, 1)
     d = source.domain
     fluents = {f.name for f in d.fluents}

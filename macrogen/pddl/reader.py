@@ -25,7 +25,6 @@ from pddl.logic.base import And, Not
 from pddl.logic.effects import Forall, When
 from pddl.logic.predicates import EqualTo, Predicate
 from pddl.logic.terms import Constant, Variable
-from pddl.parser.domain import DomainParser
 
 from macrogen.errors import InputError, SourceLocation
 from macrogen.fileio import read_text
@@ -48,6 +47,7 @@ from macrogen.model import (
     Var,
 )
 from macrogen.pddl.aspnames import read_names_comment
+from macrogen.pddl.parsers import domain_parser
 from macrogen.pddl.sexp import SList, SToken, read_sexps
 
 __all__ = [
@@ -234,7 +234,7 @@ def _check_variables(action: SList) -> None:
 
 def _parse(text: str, file: str, define: SList) -> PddlDomain:
     try:
-        result: PddlDomain = parse_guarded(DomainParser(), text, file)
+        result: PddlDomain = parse_guarded(domain_parser(), text, file)
     except InputError as e:
         missing = _missing_requirement(e.message)
         if missing is None:
