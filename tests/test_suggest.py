@@ -34,7 +34,8 @@ from macrogen.suggest import (
     suggest,
 )
 from macrogen.suggest.candidates import Candidate, temp_spec
-from macrogen.suggest.iterated import iterated_text, run_spans
+from macrogen.suggest.iterated import iterated_text
+from macrogen.suggest.runs import run_spans
 
 ROOT = Path(__file__).resolve().parent.parent
 SAES = str(ROOT / "encodings/base/saes.lp")

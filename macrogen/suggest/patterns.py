@@ -20,8 +20,8 @@ from dataclasses import dataclass
 from macrogen.model import Domain
 from macrogen.suggest.arguments import action_symmetries, argument_types
 from macrogen.suggest.candidates import TEMP, Candidate, temp_spec
-from macrogen.suggest.iterated import run_spans
 from macrogen.suggest.results import PlanTrace, SimpleStep, Value
+from macrogen.suggest.runs import run_spans
 from macrogen.walk import dedup
 
 __all__ = ["Orientation", "Pattern", "Window", "plan_candidates", "windows"]
