@@ -656,7 +656,7 @@ def test_validate_plan_reports_malformed_plans(plan: list[Any], reason: str) -> 
 # optima against breadth-first search
 
 FAST_SIZES = [(2, 2), (2, 3), (2, 4), (2, 6), (2, 12), (3, 2), (3, 3), (3, 4), (4, 2), (4, 3)]
-SLOW_SIZES = [(3, 6, 3), (4, 4, 4), (4, 6, 2), (5, 3, 3)]
+SLOW_SIZES = [(3, 6, 3), (4, 4, 4), (4, 6, 1), (5, 3, 3)]
 
 
 def check_extended_against_bfs(

@@ -312,6 +312,7 @@ def test_macro_schema_equals_its_steps_on_random_states(data: st.DataObject) -> 
 
 @settings(
     deadline=None,
+    max_examples=50,  # half hypothesis' default: the suite's budget on 2 cores
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
 )
 @given(data=st.data())

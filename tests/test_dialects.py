@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 from macrogen.asp import parse_program
 from macrogen.check import check
 from macrogen.cli import main
+from macrogen.domains import lower_bound
 from macrogen.errors import ClassificationError, CompositionError, InputError
 from macrogen.model import Expansion, Fn, Num, Role, Step, Sym, Term, Var, term_vars
 from macrogen.parse import load_domain, read_domain_text
@@ -270,8 +271,9 @@ def test_the_studys_saes_plans_its_instances_at_the_optimum(tmp_path: Path) -> N
 
     enc = str(STUDY / "encodings" / "saes_encoding_only_single.asp")
     inst = str(STUDY / "instances" / "extended" / "4_4" / "p_4_4-n1.asp")
-    result = plan(enc, inst, mode="restart", timeout=240)
-    # the study's rotation check forbids 360-g -> 0, so its optimum may exceed the model's
+    # from the model's lower bound: admissible for the study's encoding too, whose rotation
+    # check forbids 360-g -> 0, so that its optimum may exceed the model's, never undercut it
+    result = plan(enc, inst, start_horizon="auto", lower_bound=lower_bound, timeout=240)
     assert result.solved and result.optimal
     assert result.length >= extended_optimum(read_instance(inst))
 
