@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 from macrogen.asp import PASSING_KINDS, Parsed, SourceStatement
 from macrogen.errors import ClassificationError, SourceLocation
+from macrogen.horizon_edge import applies_past_horizon
 from macrogen.model import (
     POS,
     Agg,
@@ -190,7 +191,10 @@ def place_rule(
         return [("check", Rule(None, (*new.body, query), rule.location))]
     if tvar is None:  # static, or only the absolute time 0
         return [("base", Rule(rule.head, body, rule.location))]
-    return _place_by_points(rule, body, tvar, bounded, points, stm)
+    placed = _place_by_points(rule, body, tvar, bounded, points, stm)
+    if not bounded and points and max(points) > 0:
+        _refuse_past_horizon(rule, tvar, tm, max(points), stm)
+    return placed
 
 
 def _relative_to_horizon(
@@ -215,6 +219,23 @@ def _relative_to_horizon(
     domain = Cmp("=", Var(tvar), Interval(Num(0), last))
     query = Lit(Atom(QUERY, (Sym(PARAM),)))
     return Rule(None, (domain, *new.body, query), rule.location)
+
+
+def _refuse_past_horizon(
+    rule: Rule, tvar: str, tm: TimeModel, top: float, stm: SourceStatement
+) -> None:
+    """A rule whose last instance reads past the horizon and still applies there (see
+    :mod:`macrogen.horizon_edge`) has no multi-shot form that means the same."""
+    reads = applies_past_horizon(rule, tvar, tm, top)
+    if reads is None:
+        return
+    raise ClassificationError(
+        f"this rule reads its latest time point only in {reads}, which holds past the "
+        "horizon, where no atom does: the one-shot program applies the rule at the last "
+        "step, a multi-shot program (it grounds no step past the horizon) cannot; bound the "
+        "rule by the horizon (T < horizon) or read that point in a positive literal",
+        stm.location,
+    )
 
 
 def _place_by_points(

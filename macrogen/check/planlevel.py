@@ -13,6 +13,7 @@ from macrogen.check.macromaps import call
 from macrogen.check.report import PlanCounterexample
 from macrogen.check.session import Session
 from macrogen.check.solver import State, Timeout, facts_of, value
+from macrogen.errors import PlanError
 from macrogen.plan import Plan
 from macrogen.plan import plan as find_plan
 
@@ -71,16 +72,36 @@ def _optimal_plans(s: Session, bound: int, info: dict[str, Any]) -> tuple[Plan, 
     info["base"] = _plan_info(base.status, base.length, base.length)
     if base.status == "timeout":
         raise Timeout
-    left = c.solver.left()
     t1 = time.monotonic()
-    mac = find_plan(
-        list(c.macro.files), [c.inst.path], max_horizon=bound, timeout=left, replay_macros=False
-    )
+    mac = _macro_plan(s, bound)
     c.stats["plan_macro_s"] = time.monotonic() - t1
     if mac.status == "timeout":
         info["macro"] = _plan_info("timeout", None, None)
         raise Timeout
     return base, mac
+
+
+def _macro_plan(s: Session, bound: int) -> Plan:
+    """The macro encoding's optimal plan. A plan of the incremental engine that does not
+    replay on the encoding as written (a reading of a hand-written encoding that the
+    multi-shot form gets wrong) is sought again in the restart mode, which solves the one-shot
+    program itself; a plan that fails there too is macrogen's defect, raised with its file."""
+    c = s.c
+    files = list(c.macro.files)
+    try:
+        return find_plan(
+            files, [c.inst.path], max_horizon=bound, timeout=c.solver.left(), replay_macros=False
+        )
+    except PlanError as first:
+        s.result.plan["macro_replanned_in_restart_mode"] = first.message
+    return find_plan(
+        files,
+        [c.inst.path],
+        mode="restart",
+        max_horizon=bound,
+        timeout=c.solver.left(),
+        replay_macros=False,
+    )
 
 
 def _check_base_plan(s: Session, length: int, info: dict[str, Any]) -> None:

@@ -406,6 +406,8 @@ def render(result: Plan) -> str:
             f"{'s' if s['horizons'] != 1 else ''} tried, {s['mode']}"
         )
     head = _knowledge_line(s.get("knowledge") or {})
+    if s.get("incremental_refused"):
+        head += f"restart mode, not incremental: {s['incremental_refused']}\n"
     if result.status == "no_plan":
         below = "" if result.lower_bound is None else f", lower bound {result.lower_bound}"
         return f"{head}no plan up to the maximum horizon: {timing}{below}\n"

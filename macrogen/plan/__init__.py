@@ -27,7 +27,8 @@ from typing import Any
 
 from macrogen._callable import make_callable
 from macrogen.asp.solving import Deadline, Expired, clingo_error
-from macrogen.errors import InputError
+from macrogen.errors import ClassificationError, InputError
+from macrogen.incremental import to_multishot
 from macrogen.memory import peak_rss_kib
 from macrogen.plan.engines import Incremental, Restart
 from macrogen.plan.knowledge import Knowledge, select
@@ -100,6 +101,9 @@ def plan(
     guidance = _guidance(known, satisficing, configuration)
     if guidance:  # one-shot guidance: one fresh program per horizon
         mode = "restart"
+    refused = _incremental_refusal(prog) if mode == "incremental" else None
+    if refused is not None:  # the multi-shot form would not mean the program: solve it as is
+        mode = "restart"
     try:
         if bound < start:  # an admissible lower bound above the maximum: no plan up to it
             found = Found("unsat")
@@ -110,6 +114,8 @@ def plan(
     except Expired:
         found = Found("timeout")
     stats = _stats(prog, found, (mode, satisficing, start), known, guidance, deadline)
+    if refused is not None:
+        stats["incremental_refused"] = str(refused)
     if found.status != "sat":
         status = PlanStatus.TIMEOUT if found.status == "timeout" else PlanStatus.NO_PLAN
         return Plan(status, False, None, (), _finish(stats, deadline), lower, None)
@@ -147,6 +153,17 @@ def _solved(
     return Plan(
         PlanStatus.SOLVED, optimal_, length, tuple(steps), _finish(stats, deadline), lower, h
     )
+
+
+def _incremental_refusal(prog: Program) -> ClassificationError | None:
+    """Why the incremental engine cannot solve ``prog`` (a rule with no multi-shot form of
+    the same meaning, :mod:`macrogen.incremental`), or None. The restart engine solves the
+    one-shot program itself, so it takes over; the plan's stats say why."""
+    try:
+        to_multishot(prog.parsed, prog.tm, passing=False)
+    except ClassificationError as err:
+        return err
+    return None
 
 
 def _check_arguments(mode: str, threads: int, timeout: float | None) -> None:

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 import clingo
 
 from macrogen.asp.solving import Deadline, Messages, control, ground, solve, term_of
-from macrogen.errors import PlanError
+from macrogen.errors import PlanError, SourceLocation
 from macrogen.incremental import QUERY
 from macrogen.model import Atom, Num
 from macrogen.plan.program import Program
@@ -47,7 +47,8 @@ def replay(
             f"the plan of {horizon} steps found on macrogen's reading of the encoding does "
             f"not replay on the encoding as written: with exactly its actions the program "
             f"{why} (the dialects read: {program.convention}); this is a defect of macrogen's "
-            "reading, please report it"
+            "reading, please report it",
+            SourceLocation(program.encoding_files[0]) if program.encoding_files else None,
         )
 
 
