@@ -466,3 +466,38 @@ def test_the_studys_rotation_macro_with_its_own_helper_name_reads_as_composed(
     other, notes = proof_of("other.lp", renamed.replace("A1 < A2.", "A1 < A2, A1 > 0."))
     assert not any("read as" in n for n in notes)
     assert any("rot_ok" in t for t in other) and set(composed) < set(other)
+
+
+# ---------------------------------------------------------------------------------------------
+# an effect written twice: directly and through the base's auxiliary (the study's `affected`)
+
+WHEEL = DATA / "aux_effects"
+
+
+def test_an_effect_written_twice_is_proved(tmp_path: Path) -> None:
+    """The emitter writes spin_jam's conditional add `at(S,Q,T+1)` itself and, for the frame,
+    the spin's `shifted(S,Q,T)`, which the base's `at(S,Q,T+1) :- shifted(S,Q,T)` reads as
+    the same add: the macro has it twice. Before, NOT PROVED ("the macro has the conditional
+    effect ... which the composition does not have"); the instances (every reachable state,
+    clingo on both encodings) agree."""
+    base = str(WHEEL / "wheel.lp")
+    out = tmp_path / "wheel_macros.lp"
+    out.write_text(compile_macros(base, str(WHEEL / "wheel.macros")).text())
+    inst = [str(WHEEL / "wheel_inst.lp")]
+    report = check(base, str(out), inst, depth=None, max_states=2000)
+    proof = report.proof.of("spin_jam")
+    assert proof is not None and proof.status is ProofStatus.PROVED, proof
+    assert any("the macro has it twice" in n for n in proof.notes)
+    assert report.verdict is Verdict.PROVED
+    assert report.instances[0].coverage.exhaustive
+
+
+@pytest.mark.skipif(not STUDY.is_dir(), reason="../shared/study is not there")
+def test_the_published_rotation_macros_over_the_studys_saes_are_proved(tmp_path: Path) -> None:
+    saes = str(STUDY / "saes_encoding_only_single.asp")
+    out = tmp_path / "maes.lp"
+    out.write_text(compile_macros(saes, str(ROOT / "encodings" / "macros" / "paper.macros")).text())
+    inst = [str(STUDY.parent / "instances" / "extended" / "4_4" / "p_4_4-n1.asp")]
+    report = check(saes, str(out), inst, depth=1, plan_level=False)
+    assert report.proof.status is ProofStatus.PROVED
+    assert report.verdict is Verdict.PROVED

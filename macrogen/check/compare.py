@@ -157,9 +157,27 @@ def unit_equal(m: Unit, t: Unit, fixed: frozenset[str], rules: str) -> str | Non
     return None if lacks or has else note
 
 
+def _distinct(
+    units: Sequence[Unit], fixed: frozenset[str], rules: str, whose: str, out: Comparison
+) -> list[Unit]:
+    """``units`` less those equal to an earlier one (up to their own variables and
+    entailment): rules that say the same thing twice say it once."""
+    kept: list[Unit] = []
+    for u in units:
+        if any(unit_equal(u, k, fixed, rules) is not None for k in kept):
+            out.notes.append(f"{KINDS[u.kind]} {u.text}: {whose} has it twice (the same rule)")
+            continue
+        kept.append(u)
+    return kept
+
+
 def _units(
     mine: Sequence[Unit], theirs: Sequence[Unit], fixed: frozenset[str], rules: str, out: Comparison
 ) -> None:
+    # a unit written twice (an effect both directly and through an auxiliary the base's
+    # rules read, as the emitter writes the study's `affected`) means it once
+    mine = _distinct(mine, fixed, rules, "the macro", out)
+    theirs = _distinct(theirs, fixed, rules, "the composition", out)
     used: set[int] = set()
     for m in mine:
         for j, t in enumerate(theirs):
