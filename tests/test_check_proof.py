@@ -501,3 +501,37 @@ def test_the_published_rotation_macros_over_the_studys_saes_are_proved(tmp_path:
     report = check(saes, str(out), inst, depth=1, plan_level=False)
     assert report.proof.status is ProofStatus.PROVED
     assert report.verdict is Verdict.PROVED
+
+
+def test_two_steps_through_an_effect_auxiliary_are_composed_right(tmp_path: Path) -> None:
+    """spin2 = spin ; spin: the first spin's `shifted/3` copied at the macro's step made the
+    base's `at(S,Q,T+1) :- shifted(S,Q,T)` add the intermediate place too (before: 36
+    differences on the 36 reachable states, a seat in two places). Now only the last step
+    that changes `at` keeps its copy; clingo on both encodings agrees on every reachable state
+    and on perturbed ones."""
+    base = str(WHEEL / "wheel.lp")
+    out = tmp_path / "spin2.lp"
+    out.write_text(compile_macros(base, str(WHEEL / "spin2.macros")).text())
+    inst = [str(WHEEL / "wheel_inst.lp")]
+    report = check(base, str(out), inst, depth=None, max_states=2000, perturb=50)
+    assert report.differences == 0, report.counterexamples[:1]
+    assert report.instances[0].coverage.exhaustive
+    assert report.verdict in (Verdict.PROVED, Verdict.REACHABLE)
+
+
+@pytest.mark.skipif(not STUDY.is_dir(), reason="../shared/study is not there")
+def test_two_rotations_over_the_studys_saes_are_composed_right(tmp_path: Path) -> None:
+    """The same through the study's `affected`: changeAngle ; changeAngle gave 78
+    differences at depth 3 (the first rotation's angles added at the end)."""
+    saes = str(STUDY / "saes_encoding_only_single.asp")
+    spec = tmp_path / "cc.macros"
+    spec.write_text(
+        "macro cc(L1,L2,J,A1,A2,A3,G1,G2) = changeAngle(L1,L2,J,A1,A2,G1,G2) ; "
+        "changeAngle(L1,L2,J,A3,A1,G1,G2).\n"
+    )
+    out = tmp_path / "cc.lp"
+    out.write_text(compile_macros(saes, str(spec)).text())
+    inst = [str(STUDY.parent / "instances" / "extended" / "4_4" / "p_4_4-n1.asp")]
+    report = check(saes, str(out), inst, depth=3, perturb=30, plan_level=False)
+    assert report.differences == 0, report.counterexamples[:1]
+    assert any(m.name == "cc" and m.transitions > 0 for m in report.summaries)

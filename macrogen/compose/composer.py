@@ -89,7 +89,7 @@ def compose(
         conditional=tuple(conditional),
         constraints=tuple(found.constraints),
         location=spec.location,
-        registry=tuple(registry(steps, frame, stages)),
+        registry=tuple(registry(steps, frame, stages, domain)),
     )
     macro = MacroSchema(
         schema=schema,

@@ -8,20 +8,40 @@ the step.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 
 from macrogen.compose.macro import Bound, Frame
 from macrogen.compose.stages import Stages
+from macrogen.compose.states import touched
 from macrogen.compose.terms import TIME, add_new
-from macrogen.model import Atom, Fn, Rule, Term, map_terms
+from macrogen.model import Atom, Domain, Fn, Rule, Term, map_terms
 
 
-def registry(steps: Sequence[Bound], frame: Frame, stages: Stages) -> list[Rule]:
+def _feeds(domain: Domain, pred: str) -> set[tuple[str, int]]:
+    """The fluents (name, arity without time) whose effect rules, as written, read ``pred``:
+    the study's `hasAngle(L,A,T+1) :- affected(L,A,_,T)` (the parser unfolds the auxiliary,
+    so the rule's own text says it)."""
+    word = re.compile(rf"(?<![\w']){re.escape(pred)}\(")
+    out: set[tuple[str, int]] = set()
+    for st in domain.statements:
+        if st.role != "effect" or st.fluent is None:
+            continue
+        _, sep, body = st.text.partition(":-")
+        if sep and word.search(body):
+            out.add((st.fluent.name, st.fluent.arity - 1))
+    return out
+
+
+def registry(
+    steps: Sequence[Bound], frame: Frame, stages: Stages, domain: Domain | None = None
+) -> list[Rule]:
     mterm = Fn(frame.name, frame.param_vars())
     # the study registers `action(T, a(X,T))`: the step inside the term too
     mterm_t = Fn(frame.name, (*mterm.args, TIME))
     out: list[Rule] = []
     for b in steps:
+        later = touched(steps[b.index :])
         aterm = Fn(b.action.name, b.args)
         aterm_t = Fn(b.action.name, (*b.args, TIME))
 
@@ -33,6 +53,12 @@ def registry(steps: Sequence[Bound], frame: Frame, stages: Stages) -> list[Rule]
         for r in b.schema.registry:
             # the parser registers only rules that derive an atom
             assert isinstance(r.head, Atom)
+            if domain is not None and _feeds(domain, r.head.pred) & later:
+                # an auxiliary that the base's effect rules read (the study's `affected`):
+                # copied at the macro's step it would add this step's effect at the macro's
+                # end, although a later step changes that fluent (the intermediate states
+                # carry it there)
+                continue
             head = r.head.with_args(map_terms(t, to_macro) for t in r.head.args)
             body = tuple(stages.rule_lit_at(lit, b.index) for lit in r.body)
             add_new(out, [Rule(head, body, r.location)])
