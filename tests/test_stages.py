@@ -82,3 +82,54 @@ def test_cli_stages(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert "--stages plans with clingo" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["plan", SAES, path, "--stages", "0"])
+
+
+def test_the_final_replay_refuses_what_a_stage_replay_would_have(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The stages' plans are not replayed one by one: the replay of the whole plan on the
+    original instance is what refuses a stage's plan that is not the encoding's. Here the last
+    stage (whose plan no simulator applies: no stage comes after it) loses its last step, so
+    the plan misses the goal."""
+    import macrogen.plan as planning
+    from macrogen.plan.result import Plan
+
+    ((_, path),) = _written(tmp_path, "extended", 4, 4, 5)[:1]
+    real = planning.plan
+    calls: list[dict] = []
+
+    def last_step_dropped(*args: object, **kwargs: object) -> Plan:
+        calls.append(dict(kwargs))
+        part = real(*args, **kwargs)  # type: ignore[arg-type]
+        if len(calls) < 2 or not part.steps:
+            return part
+        kept = part.steps[:-1]
+        return Plan(part.status, False, len(kept), kept, part.stats, part.lower_bound, len(kept))
+
+    monkeypatch.setattr(planning, "plan", last_step_dropped)
+    with pytest.raises(PlanError, match="does not replay on the encoding as written"):
+        plan_in_stages([SAES], path, PLUGIN, 2, timeout=120, **_options())
+    assert len(calls) == 2 and all(c["replay_plan"] is False for c in calls)
+
+
+def test_the_knowledge_files_are_selected_once(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import macrogen.plan as planning
+    from macrogen.plan import knowledge
+
+    ((inst, path),) = _written(tmp_path, "extended", 4, 4, 6)[:1]
+    original = knowledge.select
+    selected: list[knowledge.Knowledge] = []
+
+    def counted(*args: object, **kwargs: object) -> knowledge.Knowledge:
+        chosen = original(*args, **kwargs)  # type: ignore[arg-type]
+        selected.append(chosen)
+        return chosen
+
+    monkeypatch.setattr(knowledge, "select", counted)
+    monkeypatch.setattr(planning, "select", counted)
+    result = plan_in_stages([SAES], path, PLUGIN, 1, timeout=120, **_options())
+    assert result.solved and A.validate_plan(inst, [s.to_json() for s in result.steps]).ok
+    assert len(result.stats["stages"]) == 4 and len(selected) == 1
+    assert selected[0].model is not None  # saes.lp recognised: its files load in every stage

@@ -80,7 +80,8 @@ def plan(
     dialects: Sequence[str] | None = None,
     lower_bound: LowerBound | None = None,
     replay_macros: bool = True,
-    knowledge: bool = False,
+    knowledge: bool | Knowledge = False,
+    replay_plan: bool = True,
 ) -> Plan:
     """Plan with ``encoding`` (one file or several) on ``instance`` (one or several files).
 
@@ -88,10 +89,14 @@ def plan(
     plan reports); without it there is none and "auto" starts at 0. ``replay_macros``: also
     replay a macro plan's expansion (the checker compares expansions itself). ``knowledge``
     loads the knowledge files of a shipped model beside an encoding that is one
-    (:mod:`.knowledge`); ``stats["knowledge"]`` says which were added and why."""
+    (:mod:`.knowledge`); ``stats["knowledge"]`` says which were added and why; a
+    :class:`~macrogen.plan.knowledge.Knowledge` is a selection made before (planning in stages
+    selects once for all its stages). ``replay_plan=False`` leaves the replay out: only for a
+    caller that replays the plan itself before it reports it (planning in stages replays the
+    whole plan on the original instance; a stage's plan is a part of it)."""
     _check_arguments(mode, threads, timeout)
     deadline = Deadline(timeout)
-    known = _knowledge(encoding, constants) if knowledge and program is None else None
+    known = _known(encoding, constants, knowledge, program)
     if known is not None and known.files:
         encoding = [*_files(encoding), *known.files]
     prog = program or load_program(encoding, instance, dialects)
@@ -120,8 +125,8 @@ def plan(
         status = PlanStatus.TIMEOUT if found.status == "timeout" else PlanStatus.NO_PLAN
         return Plan(status, False, None, (), _finish(stats, deadline), lower, None)
     optimal_ = not satisficing and (start == 0 or start_horizon == "auto")
-    how = (satisficing, optimal_, lower, replay_macros)
-    return _solved(prog, found, options, stats, deadline, how)
+    how = (satisficing, optimal_, lower, replay_macros and replay_plan)
+    return _solved(prog, found, options, stats, deadline, how, replay_plan)
 
 
 def _solved(
@@ -131,16 +136,20 @@ def _solved(
     stats: dict[str, Any],
     deadline: Deadline,
     how: tuple[bool, bool, int | None, bool],
+    replay_plan: bool = True,
 ) -> Plan:
-    """The plan found, replayed on the encoding; ``how`` is (satisficing, optimal if not
-    satisficing, the lower bound, whether to replay the macros' expansion)."""
+    """The plan found, replayed on the encoding (unless the caller replays it itself);
+    ``how`` is (satisficing, optimal if not satisficing, the lower bound, whether to replay
+    the macros' expansion)."""
     satisficing, optimal_, lower, replay_macros = how
     h = found.horizon
     assert h is not None
     steps = read_plan(prog, found.atoms, h)
     values = [o for i, o in enumerate(options) if i and options[i - 1] == "-c"]
     set_constants = [x for c in values for x in ("-c", c)]
-    replay(prog, _atoms_of(prog, found, h), h, set_constants)
+    if replay_plan:
+        replay(prog, _atoms_of(prog, found, h), h, set_constants)
+    stats["replayed"] = replay_plan
     stats["expansion_replayed"] = (
         replay_macros and bool(prog.macros) and replay_expansion(prog, steps, set_constants)
     )
@@ -210,9 +219,17 @@ def _files(paths: str | Path | Sequence[str | Path]) -> list[str | Path]:
     return [paths] if isinstance(paths, str | Path) else list(paths)
 
 
-def _knowledge(
-    encoding: str | Path | Sequence[str | Path], constants: dict[str, str] | None
-) -> Knowledge:
+def _known(
+    encoding: str | Path | Sequence[str | Path],
+    constants: dict[str, str] | None,
+    knowledge: bool | Knowledge,
+    program: Program | None,
+) -> Knowledge | None:
+    """The knowledge files to load: a selection given, or made here when asked for."""
+    if isinstance(knowledge, Knowledge):
+        return knowledge
+    if not knowledge or program is not None:
+        return None
     return select(_files(encoding), list(constants or {}))
 
 

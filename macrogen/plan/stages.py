@@ -13,6 +13,14 @@ plan reaches as an instance with part of the goal) and how many goal entries a s
 Out: a :class:`~macrogen.plan.result.Plan` whose steps are the stages' plans one after
 another, **replayed on the encoding with the original instance** before it is returned (a plan
 that does not replay is a :class:`~macrogen.errors.PlanError`), with ``stats["stages"]``.
+
+The stages' own plans are not replayed (``plan(..., replay_plan=False)``): the final replay
+fixes exactly the actions of every stage, one after another, on the user's encoding with the
+original instance and its whole goal, so a stage's plan that is not one of the encoding's
+makes that replay fail and nothing is reported; the simulator, which writes each next stage's
+state, also applies every stage's plan. Replaying each stage as well would check nothing more
+and costs a grounding of the stage's horizon each time. For the same reason the knowledge files
+are selected once (their selection reads the encoding, which the stages share).
 """
 
 from __future__ import annotations
@@ -58,6 +66,7 @@ def plan_in_stages(
     if per_stage < 1:
         raise InputError(f"a stage adds at least one goal entry, not {per_stage}")
     deadline = Deadline(timeout)
+    options = _selected(encoding, options)
     total = stager.goal_count(instance)
     steps: list[PlanStep] = []
     simple: list[tuple[str, tuple[Value, ...]]] = []
@@ -71,7 +80,7 @@ def plan_in_stages(
             left = deadline.left()
             if left is not None and left <= 0:
                 return _timed_out(deadline, stages, options)
-            part = plan(list(encoding), str(path), timeout=left, **options)
+            part = plan(list(encoding), str(path), timeout=left, replay_plan=False, **options)
             stages.append(_stage_stats(part, goals))
             if part.status == PlanStatus.TIMEOUT:
                 return _timed_out(deadline, stages, options)
@@ -87,6 +96,16 @@ def plan_in_stages(
     return _whole(encoding, instance, steps, stages, deadline, options)
 
 
+def _selected(encoding: Sequence[str], options: dict[str, Any]) -> dict[str, Any]:
+    """``options`` with the knowledge files selected, once for every stage."""
+    if options.get("knowledge") is not True:
+        return options
+    from macrogen.plan.knowledge import select
+
+    chosen = select(list(encoding), list(options.get("constants") or {}))
+    return {**options, "knowledge": chosen}
+
+
 def _stage_stats(part: Plan, goals: int) -> dict[str, Any]:
     return {
         "goals": goals,
@@ -94,6 +113,9 @@ def _stage_stats(part: Plan, goals: int) -> dict[str, Any]:
         "length": part.length,
         "optimal": part.optimal,
         "total_s": part.stats.get("total_s"),
+        "ground_s": part.stats.get("ground_s"),
+        "solve_s": part.stats.get("solve_s"),
+        "horizons": part.stats.get("horizons"),
     }
 
 
@@ -130,6 +152,7 @@ def _whole(
     from macrogen.plan import _lower_bound, load_program
     from macrogen.plan.replay import replay_expansion
 
+    began = deadline.elapsed()
     program = load_program(list(encoding), [instance], options.get("dialects"))
     constants = [x for k, v in (options.get("constants") or {}).items() for x in ("-c", f"{k}={v}")]
     if not replay_expansion(program, steps, constants):
@@ -140,12 +163,13 @@ def _whole(
     lower = _lower_bound(program, options.get("lower_bound"))
     length = len({s.step for s in steps})
     optimal = lower is not None and length == lower
+    stats = {**_stats(deadline, stages, options), "replay_s": round(deadline.elapsed() - began, 4)}
     return Plan(
         PlanStatus.SOLVED,
         optimal,
         length,
         tuple(steps),
-        _stats(deadline, stages, options),
+        stats,
         lower_bound=lower,
         horizon=length,
     )
