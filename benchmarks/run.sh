@@ -120,8 +120,10 @@ satisficing() {
   # two threads: clingo's portfolio, one guided, one with its own heuristic (run it with JOBS=1)
   TIMEOUT=$t bench $db incremental "--satisficing --threads 2" "SAES-satisficing-2-threads=$B/saes.lp" $INST/satisficing-ext
   # planning in stages: the goal two links at a time, each stage optimal (its own knowledge
-  # files and lower bound), from the state the stages before reached
-  TIMEOUT=$t bench $db incremental "--stages 2" "SAES-stages-2=$B/saes.lp" $INST/satisficing-ext
+  # files and lower bound), from the state the stages before reached; -2b: the stages' plans
+  # no longer replayed one by one (the whole plan still is), the encoding read once
+  # (SAES-stages-2, before that change, is kept in the stores made then)
+  TIMEOUT=$t bench $db incremental "--stages 2" "SAES-stages-2b=$B/saes.lp" $INST/satisficing-ext
   "$M" report --db $db --format markdown --output $OUT/satisficing-${t}s-report.md
   # every stored plan against the domain's exact optimum and its lower bound
   .venv/bin/python - "$db" > $OUT/satisficing-${t}s-lengths.md <<'PY'
