@@ -3,7 +3,8 @@
 In: an encoding (any dialect :mod:`macrogen.parse.dialects` reads) and instance files. Out:
 a :class:`Plan` (solved, no plan up to the bound, or time out), every solved plan replayed on
 the encoding as written (:mod:`.replay`): a plan that does not replay is a
-:class:`~macrogen.errors.PlanError`, never a result.
+:class:`~macrogen.errors.PlanError`, never a result (planning in stages, :mod:`.stages`,
+replays its whole plan instead of each stage's).
 
 Two modes (:mod:`.engines`). ``restart`` is the published procedure: for h = 0, 1, 2, ...
 solve the one-shot program with the horizon set to h, from scratch each time. ``incremental``
