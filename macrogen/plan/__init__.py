@@ -89,12 +89,9 @@ def plan(
     ``lower_bound`` gives the bound that ``start_horizon="auto"`` starts from (and that the
     plan reports); without it there is none and "auto" starts at 0. ``replay_macros``: also
     replay a macro plan's expansion (the checker compares expansions itself). ``knowledge``
-    loads the knowledge files of a shipped model beside an encoding that is one
-    (:mod:`.knowledge`); ``stats["knowledge"]`` says which were added and why; a
-    :class:`~macrogen.plan.knowledge.Knowledge` is a selection made before (planning in stages
-    selects once for all its stages). ``replay_plan=False`` leaves the replay out: only for a
-    caller that replays the plan itself before it reports it (planning in stages replays the
-    whole plan on the original instance; a stage's plan is a part of it)."""
+    loads a shipped model's knowledge files beside it (:mod:`.knowledge`; a ``Knowledge`` is a
+    selection made before); ``stats["knowledge"]`` says which and why. ``replay_plan=False``
+    only for a caller that replays the plan itself before reporting it (:mod:`.stages`)."""
     _check_arguments(mode, threads, timeout)
     deadline = Deadline(timeout)
     known = _known(encoding, constants, knowledge, program)
