@@ -244,8 +244,12 @@ def _apply_schema(schema, binding, state):  # type: ignore[no-untyped-def]
     for p in schema.pre:
         if (p.pred, tuple(_term_value(a, binding) for a in p.args)) not in state:
             return None
-    for p in schema.pre_neg:
-        if (p.pred, tuple(_term_value(a, binding) for a in p.args)) in state:
+    for p in schema.pre_neg:  # "_": no atom of the pattern at all
+        pattern = tuple(_term_value(a, binding) for a in p.args)
+        if any(
+            f == p.pred and all(x in ("_", v) for x, v in zip(pattern, vals, strict=True))
+            for f, vals in state
+        ):
             return None
     deleted = set()
     for d in schema.delete:
