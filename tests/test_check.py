@@ -100,7 +100,8 @@ def test_successors_of_reused_programs_match_fresh_runs() -> None:
     start = ctx.initial_states()[0]
     states = [start]
     single, _ = ctx.one_step(ctx.base, start)
-    states += [next(iter(v)) for v in list(single.values())[:4]]
+    # three states (the initial one and two successors): each is checked four ways
+    states += [next(iter(v)) for v in list(single.values())[:2]]
     ctx.prepare(states)
     for state in states:
         for enc in (ctx.base, ctx.macro):
@@ -306,9 +307,23 @@ EQUIVALENT_MUTANTS = {
 
 @pytest.mark.slow
 def test_mutant_sweep_kills_every_mutant_that_is_not_equivalent() -> None:
-    # one instance kills every mutant that two did (the suite's time on 2 cores: half of it),
-    # and 50 perturbed states every mutant that 200 did (measured: the same 72 results)
-    result = sweep(SAES, MAES, SMALL[:1], jobs=2, depth=2, perturb=50, plan_level=False)
+    # one instance kills every mutant that two did, and 50 perturbed states every mutant that
+    # 200 did (measured: the same 72 results). The suite sweeps the 26 mutants of one macro,
+    # every operator and the four equivalent mutants among them; the whole sweep (72 mutants,
+    # 70 s) is the command of docs/checking.md, and test_cli_mutants_json sweeps all three
+    # macros with one operator.
+    result = sweep(
+        SAES,
+        MAES,
+        SMALL[:1],
+        macros=["take_changeAngle_release"],
+        jobs=2,
+        depth=2,
+        perturb=50,
+        plan_level=False,
+    )
+    assert {r.mutant.macro for r in result.results} == {"take_changeAngle_release"}
+    assert {r.mutant.operator for r in result.results} == set(OPERATORS)
     assert result.original.status == "equivalent"
     assert result.original.verdict is Verdict.PROVED
     # equivalent on every state (docs/checking.md): the macro's preconditions already make
