@@ -33,6 +33,7 @@ from macrogen.errors import InputError
 
 ROOT = Path(__file__).resolve().parent.parent
 SAES = str(ROOT / "encodings/base/saes.lp")
+THREE = ROOT / "tests" / "data" / "check" / "three_links.lp"
 STUDY = ROOT.parent / "shared" / "study"
 if not STUDY.is_dir():
     STUDY = Path("/work/shared/study")
@@ -178,6 +179,27 @@ def test_plan_refuses_an_inconsistent_instance(
     assert status == 2 and out == ""
     assert err.startswith(f"{path}:7:1: joint/1 must be joint(1..2) for 3 links")
     assert f"(and {len(SEEDED_EXPECTED) - 1} more problems: macrogen validate {path})" in err
+
+
+def test_an_instance_whose_intervals_would_fill_memory_is_refused_before_grounding(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`time(0..timemax)` with a horizon of two billion was grounded whole by the instance
+    reader (found by the fuzzer: the test process grew past 3 GB); the interval's size is
+    known from its bounds, so the file is refused at the interval's statement."""
+    (one,) = [p for p in THREE.read_text().splitlines() if p.startswith("#const timemax")]
+    text = THREE.read_text().replace(one, "#const timemax = 2147483647 .")
+    line = next(i for i, ln in enumerate(text.splitlines(), 1) if ln.startswith("time("))
+    path = tmp_path / "huge.lp"
+    path.write_text(text)
+    status, out, err = run(["plan", SAES, str(path)], capsys)
+    assert status == 2 and out == ""
+    assert err.startswith(f"{path}:{line}:1: the intervals of this file make 2,147,483,672 atoms")
+    assert "0..timemax alone has 2,147,483,648 elements" in err and len(err.splitlines()) == 1
+    # the same instance with its own horizon reads as before
+    small = tmp_path / "small.lp"
+    small.write_text(text.replace("2147483647", "1000"))
+    assert read_instance(small).links == 3
 
 
 # ---------------------------------------------------------------------------------------------

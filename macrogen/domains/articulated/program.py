@@ -13,6 +13,7 @@ import clingo.ast
 from macrogen.asp.solving import Messages, clingo_error, control
 from macrogen.domains import Problem
 from macrogen.domains.articulated.instance import _Args
+from macrogen.domains.articulated.sizes import check_sizes
 from macrogen.errors import InputError, SourceLocation
 
 _CONSTANTS = ("granularity", "timemax")
@@ -106,6 +107,7 @@ class _Program:
 
     def ground(self) -> dict[tuple[str, int], list[tuple[clingo.Symbol, bool]]]:
         """Ground the facts and rules; return the atoms by signature, each with ``is_fact``."""
+        check_sizes(self.rules, self.definitions, self.loc)
         messages = Messages()
         ctl = control(["--warn=none"], messages)
         try:
