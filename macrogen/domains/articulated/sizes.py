@@ -110,9 +110,9 @@ def _interval_sizes(
         return {}  # the file's own grounding reports what is wrong, at its place
     sizes: dict[int, int] = {}
     for ground in ctl.symbolic_atoms.by_signature(_BOUNDS, 3):
-        k, lo, hi = ground.symbol.arguments
+        index, lo, hi = ground.symbol.arguments
         if lo.type == clingo.SymbolType.Number and hi.type == clingo.SymbolType.Number:
-            sizes[k.number] = max(0, hi.number - lo.number + 1)
+            sizes[index.number] = max(0, hi.number - lo.number + 1)
     return sizes
 
 
