@@ -610,6 +610,9 @@ class Domain:
     # at most one action in any step (a bound over every action, not per agent): a macro
     # then takes its step alone; otherwise the emitter makes it so
     one_action_per_step: bool = True
+    # the files of ``files`` that another one includes: clingo reads them through the
+    # include, so a program is loaded from the others (loaded twice, a #const clashes)
+    included: tuple[str, ...] = ()
 
     def action(self, name: str) -> ActionSchema | None:
         for a in self.actions:

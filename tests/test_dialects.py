@@ -194,6 +194,38 @@ def test_include_is_read_relative_to_the_including_file(tmp_path: Path) -> None:
     assert parsed.files[-1].endswith("frame.lp")
 
 
+_INCLUDED_RULES = """#const k = 3.
+item(1..k).
+{ a(X,T) } :- item(X), not on(X,T), time(T), T < timemax.
+on(X,T+1) :- a(X,T), time(T), T < timemax.
+on(X,T+1) :- on(X,T), time(T), T < timemax.
+:- a(X,T), a(Y,T), X != Y.
+"""
+
+
+def test_an_encoding_that_only_includes_its_rules_plans_composes_and_checks(
+    tmp_path: Path,
+) -> None:
+    """`#include "parts/rules.lp".` alone, the included file with a #const of its own: plan
+    refused it ("holds no rules"), and the macro encoding wrote the included rules out and
+    kept the include, so clingo read the #const twice (an error)."""
+    (tmp_path / "parts").mkdir()
+    (tmp_path / "parts" / "rules.lp").write_text(_INCLUDED_RULES)
+    enc = tmp_path / "enc.lp"
+    enc.write_text('#include "parts/rules.lp".\n')
+    inst = tmp_path / "inst.lp"
+    inst.write_text("#const timemax = 5.\ntime(0..timemax).\n:- item(X), not on(X,timemax).\n")
+    result = plan(str(enc), str(inst))
+    assert result.solved and result.optimal and result.length == 3  # one item a step
+    (tmp_path / "two.macros").write_text("macro two(X,Y) = a(X) ; a(Y).\n")
+    out = tmp_path / "maes.lp"
+    out.write_text(compile_macros(str(enc), str(tmp_path / "two.macros")).text())
+    macro_plan = plan(str(out), str(inst))
+    assert macro_plan.solved and macro_plan.length == 2  # two items, then one
+    assert macro_plan.stats["expansion_replayed"] is True
+    assert check(str(enc), str(out), [str(inst)]).exit_status in (0, 4)
+
+
 def test_a_missing_include_is_one_located_line(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -81,6 +81,23 @@ def test_a_copy_is_recognised_by_content_not_by_name(tmp_path: Path) -> None:
     assert select([copy]).files == tuple(str(DATA / n) for n in MODELS["saes.lp"])
 
 
+def test_a_file_that_includes_a_shipped_model_is_that_model(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # the user's own file name over the shipped model (the `#include`d variant): its one
+    # statement of its own, `#program base.`, once kept it from being recognised
+    mine = tmp_path / "mine.lp"
+    mine.write_text(f'#include "{SAES}".\n')
+    assert select([mine]).model == "saes.lp"
+    ((_, inst),) = A.generate("extended", [3], [4], 1, 5)
+    code, data = plan_json([str(mine), write(tmp_path, inst, "i.lp")], capsys)
+    assert code == 0 and data["stats"]["knowledge"]["added"] == list(MODELS["saes.lp"])
+    assert data["length"] == A.extended_optimum(inst)
+    # with one rule more it is another encoding
+    mine.write_text(f'#include "{SAES}".\n:- in_centre(1,0).\n')
+    assert select([mine]).model is None
+
+
 def test_a_modified_model_is_not_recognised(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -49,6 +49,7 @@ __all__ = [
     "Parsed",
     "SourceStatement",
     "Unsupported",
+    "file_includes",
     "location_of",
     "parse_program",
     "parse_sources",
@@ -145,6 +146,13 @@ class Parsed:
     files: list[str] = field(default_factory=list)  # every file read, included ones too
     includes: list[tuple[str, SourceLocation, str]] = field(default_factory=list)  # by, where, file
     incmode: SourceLocation | None = None  # where `#include <incmode>.` stands, if it does
+
+    @property
+    def given(self) -> list[str]:
+        """The files read as given, without those they include: what clingo is to load (it
+        reads the includes itself, and a file loaded twice redefines its constants)."""
+        included = {f for _, _, f in self.includes}
+        return [f for f in self.files if f not in included]
 
 
 def parse_sources(sources: Sequence[tuple[str, str]]) -> Parsed:
@@ -305,6 +313,12 @@ def _lex(name: str, text: str) -> list[_Include]:
             start = start if nl < 0 else nl + 1
         i = end
     return found
+
+
+def file_includes(name: str, text: str) -> list[tuple[int, int]]:
+    """The spans (start, end) of the ``#include "file".`` directives of a program text,
+    outside comments and strings (``#include <incmode>.`` is not one: clingo supplies it)."""
+    return [(inc.start, inc.end) for inc in _lex(name, text) if not inc.system]
 
 
 def _comment_end(text: str, i: int) -> int:

@@ -8,6 +8,7 @@ actions that count the macros too, and (macros only) the simple actions' choice 
 
 from __future__ import annotations
 
+from macrogen.asp.parsing import file_includes
 from macrogen.emit.deletes import Deletes
 from macrogen.emit.target import T, Target
 from macrogen.errors import CompositionError
@@ -46,6 +47,10 @@ def rewrite_base(target: Target, deletes: Deletes, texts: dict[str, str], only: 
                 continue
             start = _offset(text, s)
             edits.append((start, start + len(s.text), new))
+        # the included files are written out below, rewritten like the others: their
+        # `#include` would read them a second time (their `#const` twice: an error)
+        for start, end in file_includes(f, text):
+            edits.append((start, end, f"% {text[start:end]} (written out below)"))
         for start, end, new in sorted(edits, reverse=True):
             text = text[:start] + new + text[end:]
         if len(d.files) > 1:

@@ -167,6 +167,7 @@ def _domain(rd: Reading, actions: list[ActionSchema], convention: Convention) ->
         )
     return Domain(
         files=tuple(rd.files),
+        included=tuple(f for _, _, f in rd.parsed.includes),
         actions=tuple(actions),
         fluents=tuple(Signature(n, a) for n, a in sorted(rd.fluents)),
         statics=tuple(Signature(n, a) for n, a in sorted(_statics(rd))),

@@ -63,7 +63,10 @@ def normal_form(files: Sequence[str | Path]) -> tuple[str, ...]:
     from macrogen.asp import parse_program
 
     parsed = parse_program([str(f) for f in files])
-    return tuple(sorted(str(s) for f in parsed.files for s in parsed.raw.get(f, [])))
+    statements = (str(s) for f in parsed.files for s in parsed.raw.get(f, []))
+    # `#program base.` says nothing in a multiset of one part's statements: a file that
+    # only includes a shipped model (`#include "saes.lp".`) has one of its own
+    return tuple(sorted(s for s in statements if s != "#program base."))
 
 
 @cache

@@ -69,7 +69,10 @@ def load_program(
         read_text(f, "instance")  # a missing instance is named as one
     original = parse_program(enc + inst)
     encoding_files = [f for f in original.files if f not in inst]
-    if not any(s.kind != "program" for s in original.statements if s.location.file in enc):
+    # the rules may all be in files the encoding includes (`#include "saes.lp".`)
+    if not any(
+        s.kind != "program" for s in original.statements if s.location.file in encoding_files
+    ):
         raise InputError("the encoding holds no rules", SourceLocation(enc[0]))
     check_safety(original, [f for f in encoding_files if f in original.raw])
     macros: dict[str, Expansion] = {}

@@ -97,7 +97,7 @@ def _solve(program: Program, planned: list[str], horizon: int, constants: Sequen
     if conv.time_facts is not None:
         ctl.add("base", [], _with_time_facts(program, user_h))
     else:
-        for f in program.files:
+        for f in program.original.given:
             ctl.load(f)
     parts: list[tuple[str, list[clingo.Symbol]]] = [("base", [])]
     if ms is not None:

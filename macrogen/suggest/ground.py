@@ -95,7 +95,8 @@ def static_matches(
     ctl = control(options, messages)
     try:
         for f in domain.files:
-            ctl.load(f)
+            if f not in domain.included:  # clingo reads those through the include
+                ctl.load(f)
         ctl.load(str(instance))
         ctl.add("base", [], "\n".join(rules))
         ground(ctl, [("base", [])], Deadline(None), messages)
