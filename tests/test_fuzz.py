@@ -9,9 +9,10 @@ is new, or one of the inputs, or in a missing directory; numbers such as ``nan``
 ``macrogen.cli.main`` and must:
 
 - end with one of the command's exit statuses, without a traceback;
-- for bad input (status 2), print exactly one line on stderr, naming a file of the command
-  line (``file:line:col: ...``) or the command (``macrogen CMD: ...``), and with ``--json``
-  a JSON error object on stdout;
+- for bad input (status 2), print one line on stderr, naming a file of the command line
+  (``file:line:col: ...``) or the command (``macrogen CMD: ...``), or one such line per
+  problem when the encoding reader finds several in a file, and with ``--json`` a JSON error
+  object on stdout;
 - change no file that was there before (every input is hashed before and after);
 - leave no temporary file (``.NAME.*.tmp``) behind.
 
@@ -412,8 +413,10 @@ def check_invariants(command: str, argv: list[str], ws: Path) -> None:
         assert "Traceback" not in err and "Traceback" not in out, (argv, err)
         if code == 2:
             lines = err.strip().splitlines()
-            assert len(lines) == 1, (argv, err)
-            assert located(lines[0], command, argv), (argv, err)
+            # one line; a reader that finds several problems in a file gives each its own
+            # (issue 10: every problem at once), and each line is located
+            assert lines and all(located(ln, command, argv) for ln in lines), (argv, err)
+            assert len(lines) == 1 or command in ("parse", "compose", "plan", "check"), (argv, err)
             if "--json" in argv:
                 data = json.loads(out.strip().splitlines()[-1])
                 assert data["status"] == "error" and data["message"], (argv, out)
