@@ -681,6 +681,10 @@ class Statement:
     # further rules the statement stands for (a choice over several actions is read as one
     # choice rule per action and a constraint for its bounds)
     extra: tuple[Rule, ...] = ()
+    # the predicates (name, arity with time, strong negation) its rule reads in its body, as
+    # written in the internal form: ``rule`` may be an unfolding that no longer names them
+    # (the study's `hasAngle(L,A,T+1) :- affected(L,A,_,T)` becomes a rule of changeAngle)
+    reads: tuple[Signature, ...] = ()
 
     @property
     def internal_text(self) -> str:

@@ -8,29 +8,26 @@ the step.
 
 from __future__ import annotations
 
-import re
 from collections.abc import Sequence
 
 from macrogen.compose.macro import Bound, Frame
 from macrogen.compose.stages import Stages
 from macrogen.compose.states import touched
 from macrogen.compose.terms import TIME, add_new
-from macrogen.model import Atom, Domain, Fn, Rule, Term, map_terms
+from macrogen.model import Atom, Domain, Fn, Role, Rule, Signature, Term, map_terms
 
 
-def _feeds(domain: Domain, pred: str) -> set[tuple[str, int]]:
-    """The fluents (name, arity without time) whose effect rules, as written, read ``pred``:
-    the study's `hasAngle(L,A,T+1) :- affected(L,A,_,T)` (the parser unfolds the auxiliary,
-    so the rule's own text says it)."""
-    word = re.compile(rf"(?<![\w']){re.escape(pred)}\(")
-    out: set[tuple[str, int]] = set()
-    for st in domain.statements:
-        if st.role != "effect" or st.fluent is None:
-            continue
-        _, sep, body = st.text.partition(":-")
-        if sep and word.search(body):
-            out.add((st.fluent.name, st.fluent.arity - 1))
-    return out
+def _feeds(domain: Domain, aux: Signature) -> set[tuple[str, int]]:
+    """The fluents (name, arity without time) whose effect rules, as written, read the
+    auxiliary ``aux`` (name and arity with time) in their bodies: the study's
+    `hasAngle(L,A,T+1) :- affected(L,A,_,T)`, or a `#count{ .. : affected(..) }`. The parser
+    unfolds the auxiliary out of the rule; :attr:`Statement.reads` keeps what it read. A
+    term `p(affected(X))`, a string or a comment that spells the name is no read."""
+    return {
+        (st.fluent.name, st.fluent.arity - 1)
+        for st in domain.statements
+        if st.role == Role.EFFECT and st.fluent is not None and aux in st.reads
+    }
 
 
 def registry(
@@ -53,7 +50,7 @@ def registry(
         for r in b.schema.registry:
             # the parser registers only rules that derive an atom
             assert isinstance(r.head, Atom)
-            if domain is not None and _feeds(domain, r.head.pred) & later:
+            if domain is not None and _feeds(domain, r.head.signature) & later:
                 # an auxiliary that the base's effect rules read (the study's `affected`):
                 # copied at the macro's step it would add this step's effect at the macro's
                 # end, although a later step changes that fluent (the intermediate states

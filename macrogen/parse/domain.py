@@ -8,7 +8,7 @@ from collections.abc import Collection, Sequence
 
 from macrogen.asp import Parsed, check_safety, parse_program, parse_sources
 from macrogen.errors import ClassificationError
-from macrogen.model import ActionSchema, Choice, Domain, Role, Signature, Statement
+from macrogen.model import ActionSchema, Choice, Domain, Role, Rule, Signature, Statement
 from macrogen.parse.actions import action_schema
 from macrogen.parse.dialects import Convention, normalize
 from macrogen.parse.dialects.samestep import one_action_per_step
@@ -163,6 +163,7 @@ def _domain(rd: Reading, actions: list[ActionSchema], convention: Convention) ->
                 rd.fluent_of.get(i),
                 s.internal_text,
                 extra,
+                _reads(s.rule),
             )
         )
     return Domain(
@@ -180,3 +181,11 @@ def _domain(rd: Reading, actions: list[ActionSchema], convention: Convention) ->
         convention=convention,
         one_action_per_step=one_action_per_step(rd.parsed, tm),
     )
+
+
+def _reads(rule: Rule | None) -> tuple[Signature, ...]:
+    """The predicates ``rule`` reads: its body's atoms (in aggregates and conditions too),
+    never the terms inside their arguments (`p(affected(X))` reads ``p/1`` only)."""
+    if rule is None:
+        return ()
+    return tuple(sorted({a.signature for a, in_head in atoms_of(rule) if not in_head}))
