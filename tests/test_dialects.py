@@ -713,6 +713,107 @@ def test_an_initial_atom_the_pin_does_not_cover_is_refused(
     assert "inertia written as a choice rule" in capsys.readouterr().err
 
 
+# the pin written as two constraints, at most one place and at least one place per block:
+# read as the one pin; either alone is refused at its place
+
+PIN = ":- block(B), time(T), not 1 { on(B,X,T) : place(X) } 1."
+PIN_PAIRS = {
+    "set aggregates": ":- 2 { on(B,X,T) : place(X) }, block(B), time(T).\n"
+    ":- not 1 { on(B,X,T) : place(X) }, block(B), time(T).",
+    "pairwise and = 0": ":- on(B,X,T), on(B,Y,T), X != Y.\n"
+    ":- #count{ X : on(B,X,T), place(X) } = 0, block(B), time(T).",
+    # the second constraint says at most one block on each block: over another key, no half
+    "counts beside another key": ":- #count{ X : on(B,X,T) } > 1, block(B), time(T).\n"
+    ":- on(B,X,T), on(C,X,T), B != C, block(X).\n"
+    ":- #count{ X : on(B,X,T), place(X) } < 1, block(B), time(T).",
+}
+
+
+def _pinned(tmp_path: Path, pin: str, name: str = "pair.lp") -> str:
+    text = Path(CHOICE_INERTIA).read_text()
+    assert PIN in text
+    enc = tmp_path / name
+    enc.write_text(text.replace(PIN, pin))
+    return str(enc)
+
+
+@pytest.mark.parametrize("case", sorted(PIN_PAIRS))
+def test_choice_inertia_pinned_by_two_constraints_plans_at_clingos_optimum(
+    tmp_path: Path, case: str
+) -> None:
+    enc = _pinned(tmp_path, PIN_PAIRS[case])
+    domain = load_domain(enc)
+    assert "inertia" in str(domain.convention)
+    assert _schemas(enc) == _schemas(CHOICE_INERTIA)
+    for k, (blocks, init, goal) in enumerate(TOWERS[:3]):
+        inst = tmp_path / f"inst{k}.lp"
+        inst.write_text(
+            f"#const horizon=8.\nblock({blocks}). place({blocks};table).\n{init}\n{goal}\n"
+        )
+        want = _clingo_optimum(enc, str(inst), 8)  # clingo on the encoding as written
+        result = plan(enc, str(inst), timeout=120)
+        assert want is not None and result.solved and result.optimal
+        assert result.length == want
+
+
+def test_a_macro_over_choice_inertia_pinned_by_two_constraints_plans_and_checks(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    enc = _pinned(tmp_path, PIN_PAIRS["pairwise and = 0"])
+    spec = tmp_path / "hop.macros"
+    spec.write_text("macro hop(B,X,Y) = move(B,X) ; move(B,Y).\n")
+    out = tmp_path / "hop.lp"
+    out.write_text(compile_macros(enc, str(spec)).text())
+    result = plan(str(out), CHOICE_INST, timeout=120)
+    assert result.solved and result.stats["expansion_replayed"] is True
+    assert len(result.expanded) == _clingo_optimum(enc, CHOICE_INST)
+    report = check(enc, str(out), [CHOICE_INST], depth=2)
+    assert report.differences == 0 and report.exit_status in (0, 4)
+    assert any(m.name == "hop" and m.transitions > 0 for m in report.summaries)
+    # the pair's static atoms are the pin's: an initial atom outside them is refused
+    inst = tmp_path / "inst.lp"
+    inst.write_text(Path(CHOICE_INST).read_text() + "on(table,a,0).\n")
+    assert main(["plan", enc, str(inst)]) == 2
+    assert "does not cover (block(K0), place(K1))" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("pin", "line", "why"),
+    [
+        (":- 2 { on(B,X,T) : place(X) }, block(B), time(T).", 12, "says at most one value"),
+        (":- #count{ X : on(B,X,T) } > 1, block(B), time(T).", 12, "says at most one value"),
+        (":- on(B,X,T), on(B,Y,T), X != Y.", 12, "says at most one value"),
+        (":- not 1 { on(B,X,T) : place(X) }, block(B), time(T).", 12, "says at least one"),
+        (":- #count{ X : on(B,X,T), place(X) } = 0, block(B), time(T).", 12, "at least one"),
+        # two halves over different keys: at most one block on each X, at least one place
+        (
+            ":- on(B,X,T), on(C,X,T), B != C, block(X).\n"
+            + PIN_PAIRS["set aggregates"].split("\n")[1],
+            13,
+            "a pin needs both over the same key",
+        ),
+        # a half that does not hold at time 0
+        (
+            PIN_PAIRS["set aggregates"].replace("block(B), time(T).", "block(B), time(T), T > 0."),
+            12,
+            "must hold at every step",
+        ),
+    ],
+)
+def test_half_a_pin_is_refused_at_its_place(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], pin: str, line: int, why: str
+) -> None:
+    enc = _pinned(tmp_path, pin, "half.lp")
+    with pytest.raises(ClassificationError) as err:
+        load_domain(enc)
+    assert err.value.location is not None and err.value.location.line == line
+    assert why in err.value.message, err.value.message
+    assert main(["plan", enc, CHOICE_INST]) == 2
+    assert f"half.lp:{line}:1: inertia written as a choice rule is not read" in (
+        capsys.readouterr().err
+    )
+
+
 # ---------------------------------------------------------------------------------------------
 # macrogen parse over reified actions: one table per function symbol, the same in JSON
 

@@ -19,7 +19,12 @@ convention, before the other dialects), and keeps the pin. It is read so only wh
 - one constraint pins the fluent: ``not 1 { f(K,V,T) : d(V) } 1`` or ``#count{ V : f(K,V,T),
   d(V) } != 1`` (distinct variables, the values counted under static conditions), its other
   literals static atoms over the key and the time predicate only (no comparison: it holds at
-  every step, time 0 included, so every state the instance starts from satisfies it);
+  every step, time 0 included, so every state the instance starts from satisfies it); or two
+  such constraints over the same key do, one for at most one value (``2 { .. }``,
+  ``#count{..} > 1``, or ``:- f(K,V,T), f(K,W,T), V != W.``) and one for at least one
+  (``not 1 { .. }``, ``#count{..} = 0``), see :mod:`~macrogen.parse.dialects.pins`: their
+  static atoms are then the pin's (every atom of the fluent satisfies both, so at most one
+  and at least one is exactly one);
 - no other choice rule chooses the fluent at a step;
 - every other rule for the fluent is an effect (it names an action) or holds at a constant
   time (the initial state), and every effect's key and value satisfy the pin's static atoms
@@ -33,7 +38,9 @@ find such an atom, and :func:`macrogen.plan.program.load_program` refuses the in
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from macrogen.asp import Parsed, SourceStatement
 from macrogen.errors import ClassificationError, SourceLocation
@@ -41,14 +48,12 @@ from macrogen.model import (
     NOT,
     POS,
     Agg,
-    AggElem,
     Atom,
     BodyLit,
     Choice,
     Cmp,
     CondLit,
     Lit,
-    Num,
     Rule,
     Term,
     Var,
@@ -57,9 +62,24 @@ from macrogen.model import (
     term_vars,
 )
 from macrogen.parse.dialects.common import with_rule, without_statements
+from macrogen.parse.dialects.pins import AT_LEAST, AT_MOST, EXACTLY, pairwise, pin_aggregate
 from macrogen.timing import Key, TimeModel, key
 
 __all__ = ["Pinned", "read_choice_inertia"]
+
+_Pin = tuple[tuple[int, ...], list[Atom]]  # the key positions and the pin's static atoms
+
+
+@dataclass(frozen=True)
+class _Half:
+    """A constraint that says at most one or at least one value per key: its pin, or why
+    it is none."""
+
+    kind: str
+    atom: Atom
+    where: SourceLocation
+    pin: _Pin | None
+    error: ClassificationError | None = None
 
 
 @dataclass(frozen=True)
@@ -107,31 +127,6 @@ def _scaffolding(b: BodyLit, tm: TimeModel, var: str) -> bool:
     return False
 
 
-def _pin_aggregate(b: BodyLit, f: Key, i: int) -> tuple[Atom, tuple[BodyLit, ...]] | None:
-    """The atom of ``f`` that ``b`` says exactly one of, and its element's conditions."""
-    if not isinstance(b, Agg) or len(b.elements) != 1:
-        return None
-    one = (Num(1), "<=") == b.left and ("<=", Num(1)) == b.right and b.sign == NOT
-    neq = b.left == (Num(1), "!=") and b.right is None and b.sign == POS
-    if not (one or neq):
-        return None
-    e = b.elements[0]
-    lits: tuple[BodyLit, ...]
-    if isinstance(e, CondLit):
-        atom, lits = e.lit.atom, e.condition
-        if e.lit.sign != POS or b.function not in ("", "#count") or not one:
-            return None
-    elif isinstance(e, AggElem) and b.function == "#count":
-        found = [c for c in e.condition if isinstance(c, Lit) and key(c.atom) == f]
-        if len(found) != 1 or found[0].sign != POS:
-            return None
-        atom = found[0].atom
-        lits = tuple(c for c in e.condition if c is not found[0])
-    else:
-        return None
-    return (atom, lits) if key(atom) == f else None
-
-
 @dataclass
 class _Reader:
     parsed: Parsed
@@ -140,20 +135,73 @@ class _Reader:
     def fail(self, why: str, where: SourceLocation) -> ClassificationError:
         return ClassificationError(f"inertia written as a choice rule is not read: {why}", where)
 
-    def pin(self, f: Key, where: SourceLocation) -> tuple[tuple[int, ...], list[Atom]]:
+    def pin(self, f: Key, where: SourceLocation) -> _Pin:
         """The key positions of ``f`` and the pin's static atoms (its body's and its
-        element's, their variables named by the positions of ``f``)."""
+        element's, their variables named by the positions of ``f``): one constraint that says
+        exactly one value per key, else one that says at most one and one that says at least
+        one over the same key (:mod:`~macrogen.parse.dialects.pins`)."""
         i = self.tm.positions[f]
+        halves: list[_Half] = []
         for s in self.parsed.statements:
             r = s.rule
             if r is None or r.head is not None:
                 continue
-            aggs = [(b, p) for b in r.body if (p := _pin_aggregate(b, f, i)) is not None]
+            aggs = [(b, p) for b in r.body if (p := pin_aggregate(b, f)) is not None]
             if len(aggs) == 1:
-                return self._pin_of(r, aggs[0][0], *aggs[0][1], f, s.location)
+                b, (atom, cond, kind) = aggs[0]
+                if kind == EXACTLY:
+                    return self._pin_of(r, b, atom, cond, f, s.location)
+                halves.append(self._half(kind, atom, s.location, self._pin_of, r, b, atom, cond, f))
+            elif not aggs and (pw := pairwise(r, f, i)) is not None:
+                halves.append(self._half(AT_MOST, pw[0], s.location, self._pairwise_pin, r, *pw, f))
+        return self._pair(f, halves, where)
+
+    def _half(
+        self, kind: str, atom: Atom, where: SourceLocation, read: Callable[..., _Pin], *args: Any
+    ) -> _Half:
+        """A half of a pin, or why it is none (said only when no pair is found)."""
+        try:
+            return _Half(kind, atom, where, read(*args, where))
+        except ClassificationError as e:
+            return _Half(kind, atom, where, None, e)
+
+    def _pair(self, f: Key, halves: list[_Half], where: SourceLocation) -> _Pin:
+        most = [h for h in halves if h.kind == AT_MOST and h.pin is not None]
+        least = [h for h in halves if h.kind == AT_LEAST and h.pin is not None]
+        for m in most:
+            for lo in least:
+                assert m.pin is not None and lo.pin is not None
+                if m.pin[0] == lo.pin[0]:  # the same key positions
+                    return m.pin[0], list(dict.fromkeys((*m.pin[1], *lo.pin[1])))
+        bad = next((h.error for h in halves if h.error is not None), None)
+        if bad is not None:
+            raise bad
+        if most and least:
+            m, lo = most[0], least[0]
+            raise self.fail(
+                f"the constraint at {m.where} says {AT_MOST} value of {f[0]}/{f[1]} "
+                f"{_per(m)} and this one {AT_LEAST} {_per(lo)}: a pin needs both over the "
+                f"same key, else the choice rule at {where} is no frame axiom",
+                lo.where,
+            )
+        if most or least:
+            h = (most or least)[0]
+            other = AT_LEAST if h.kind == AT_MOST else AT_MOST
+            may = (
+                "drop a key's value in any step"
+                if h.kind == AT_MOST
+                else "keep a key's old value beside the new one an effect gives"
+            )
+            raise self.fail(
+                f"this constraint says {h.kind} value of {f[0]}/{f[1]} {_per(h)}, but no "
+                f"constraint says {other} over the same key: the choice rule at {where} "
+                f"may {may}",
+                h.where,
+            )
         raise self.fail(
             f"no constraint pins {f[0]}/{f[1]} (':- k(K), time(T), not 1 {{ {f[0]}(K,V,T) : "
-            "d(V) } 1.'): the choice may drop it in any step",
+            "d(V) } 1.', or one constraint for at most one value per key and one for at "
+            "least one): the choice may drop it in any step",
             where,
         )
 
@@ -173,13 +221,42 @@ class _Reader:
         cond: tuple[BodyLit, ...],
         f: Key,
         where: SourceLocation,
-    ) -> tuple[tuple[int, ...], list[Atom]]:
+    ) -> _Pin:
         i = self.tm.positions[f]
-        rest = [b for b in r.body if b is not agg]
+        statics = self._every_step([b for b in r.body if b is not agg], atom, f, True, where)
+        outside = {v for b in statics for v in term_vars_of(b)}
+        keys = tuple(j for j, t in enumerate(atom.args) if j != i and str(t) in outside)
+        values = {str(atom.args[j]) for j in range(len(atom.args)) if j != i and j not in keys}
+        if outside - {str(atom.args[j]) for j in keys}:
+            raise self.fail("the pin's static atoms must range over the fluent's key", where)
+        if not all(self._static(c) for c in cond) or not _counts(agg, values):
+            raise self.fail(
+                "the pin must count the fluent's values under static conditions only", where
+            )
+        return keys, self._domain(atom, i, (*statics, *cond))
+
+    def _pairwise_pin(self, r: Rule, atom: Atom, cmp: Cmp, f: Key, where: SourceLocation) -> _Pin:
+        """`:- f(K,V,T), f(K,W,T), V != W.`: the key is every argument the two atoms share."""
+        i = self.tm.positions[f]
+        rest = [b for b in r.body if b is not cmp and not (isinstance(b, Lit) and key(b.atom) == f)]
+        statics = self._every_step(rest, atom, f, False, where)
+        value = {*term_vars(cmp.left), *term_vars(cmp.right)}
+        keys = tuple(j for j, t in enumerate(atom.args) if j != i and str(t) not in value)
+        if {v for b in statics for v in term_vars_of(b)} - {str(atom.args[j]) for j in keys}:
+            raise self.fail("the pin's static atoms must range over the fluent's key", where)
+        return keys, self._domain(atom, i, statics)
+
+    def _every_step(
+        self, rest: list[BodyLit], atom: Atom, f: Key, bound: bool, where: SourceLocation
+    ) -> list[BodyLit]:
+        """The static literals of a pin's body besides its atom, once its other literals are
+        the time predicate of the atom's step (needed when ``bound``: to bind the step) and
+        the atom's arguments distinct variables."""
+        i = self.tm.positions[f]
         statics = [b for b in rest if self._static(b)]
         timing = [b for b in rest if b not in statics]
         time = atom.args[i]
-        at_every_step = bool(timing) and all(
+        at_every_step = (bool(timing) or not bound) and all(
             isinstance(b, Lit)
             and b.sign == POS
             and b.atom.pred == self.tm.time_pred
@@ -197,18 +274,19 @@ class _Reader:
             set(map(str, args))
         ) != len(args):
             raise self.fail("the pin's atom must have distinct variables only", where)
-        outside = {v for b in statics for v in term_vars_of(b)}
-        keys = tuple(j for j, t in enumerate(atom.args) if j != i and str(t) in outside)
-        values = {str(atom.args[j]) for j in range(len(atom.args)) if j != i and j not in keys}
-        if outside - {str(atom.args[j]) for j in keys}:
-            raise self.fail("the pin's static atoms must range over the fluent's key", where)
-        if not all(self._static(c) for c in cond) or not _counts(agg, values):
-            raise self.fail(
-                "the pin must count the fluent's values under static conditions only", where
-            )
+        return statics
+
+    @staticmethod
+    def _domain(atom: Atom, i: int, lits: tuple[BodyLit, ...] | list[BodyLit]) -> list[Atom]:
         names = {str(t): j for j, t in enumerate(atom.args) if j != i}
-        domain = [b.atom for b in (*statics, *cond) if isinstance(b, Lit)]
-        return keys, [_rename(a, names) for a in domain]
+        return [_rename(b.atom, names) for b in lits if isinstance(b, Lit)]
+
+
+def _per(h: _Half) -> str:
+    """Over which key a half pins, in its own atom's words: ``per B (on(B,X,T))``."""
+    assert h.pin is not None
+    names = ",".join(str(h.atom.args[j]) for j in h.pin[0])
+    return f"per {names} ({h.atom})" if names else f"in a step ({h.atom})"
 
 
 def _counts(agg: BodyLit, values: set[str]) -> bool:
@@ -287,7 +365,7 @@ def read_choice_inertia(parsed: Parsed, tm: TimeModel) -> tuple[Parsed, tuple[Pi
     rd = _Reader(parsed, tm)
     fluents = {key(h): i for i, (h, _) in found.items()}
     actions = _chosen(parsed, set(fluents))
-    pins: dict[Key, tuple[tuple[int, ...], list[Atom]]] = {}
+    pins: dict[Key, _Pin] = {}
     for i, (h, old) in found.items():
         s = parsed.statements[i]
         rule = s.rule
