@@ -535,3 +535,73 @@ def test_two_rotations_over_the_studys_saes_are_composed_right(tmp_path: Path) -
     report = check(saes, str(out), inst, depth=3, perturb=30, plan_level=False)
     assert report.differences == 0, report.counterexamples[:1]
     assert any(m.name == "cc" and m.transitions > 0 for m in report.summaries)
+
+
+# ---------------------------------------------------------------------------------------------
+# a delete that another of the action's deletes covers (`hop = move(B,X) ; move(B,Y)`: the
+# composer writes the first move's delete `on(B,D) : D != Y` beside the second's `on(B,_)`)
+
+MOVED_BLOCKS = """\
+% Blocks where a move frees the block's old place through moved/2 (own test encoding).
+time(0..timemax).
+{ move(B,X,T) } :- block(B), place(X), B != X, time(T), T < timemax, not on(_,B,T).
+:- move(B,X,T), on(_,X,T), block(X).
+on(B,X,T+1) :- move(B,X,T).
+moved(B,T) :- move(B,X,T).
+on(B,X,T+1) :- on(B,X,T), not moved(B,T), time(T), T < timemax.
+:- time(T), #count{ move(B,X) : move(B,X,T) } > 1.
+:- goal(B,X), not on(B,X,timemax).
+"""
+MOVED_INST = """\
+#const timemax = 3.
+block(a;b;c). place(a;b;c;table).
+on(a,table,0). on(b,a,0). on(c,table,0).
+goal(a,b). goal(b,c). goal(c,table).
+"""
+
+
+def test_a_delete_covered_by_another_is_proved(tmp_path: Path) -> None:
+    """Before, NOT PROVED: "the macro lacks the delete on(B,D2_1) : D2_1 != Y of the
+    composition", which the composition's `on(B,_)` deletes too (the same atoms go, as a
+    frame exception or a strong negation alike). clingo on both encodings agrees on every
+    reachable state."""
+    base = tmp_path / "blocks.lp"
+    base.write_text(MOVED_BLOCKS)
+    inst = tmp_path / "inst.lp"
+    inst.write_text(MOVED_INST)
+    spec = tmp_path / "hop.macros"
+    spec.write_text("macro hop(B,X,Y) = move(B,X) ; move(B,Y).\n")
+    out = tmp_path / "hop.lp"
+    out.write_text(compile_macros(str(base), str(spec)).text())
+    report = check(str(base), str(out), [str(inst)], depth=None, max_states=2000, perturb=30)
+    proof = report.proof.of("hop")
+    assert proof is not None and proof.status is ProofStatus.PROVED, proof
+    assert report.differences == 0 and report.instances[0].coverage.exhaustive
+    assert report.verdict is Verdict.PROVED
+    # over the guide-style blocks with choice inertia, the delete is no difference either
+    guide = ROOT / "tests" / "data" / "dialects" / "guide"
+    out.write_text(compile_macros(str(guide / "choice_inertia.lp"), str(spec)).text())
+    base_d = load_domain([str(guide / "choice_inertia.lp")])
+    texts = [d.text for d in _prove_text(base_d, out.read_text(), str(out)).of("hop").differences]
+    assert texts and not any("delete" in t for t in texts), texts
+
+
+def test_a_delete_is_covered_only_by_one_without_condition_over_the_same_atoms() -> None:
+    from macrogen.check.sides import _subsumed
+    from macrogen.model import WILD, ActionSchema, Effect
+
+    b, d, y = Var("B"), Var("D"), Var("Y")
+
+    def deletes(*effects: Effect) -> set[int]:
+        return _subsumed(ActionSchema("hop", ("B", "X", "Y"), delete=effects))
+
+    narrow = Effect(Atom("on", (b, d)), (Cmp("!=", d, y),))
+    assert deletes(narrow, Effect(Atom("on", (b, WILD)))) == {0}
+    assert deletes(Effect(Atom("on", (b, Var("Z")))), narrow) == {1}  # its own variable
+    # a condition, another key, a parameter where the other has its own, another predicate
+    assert deletes(narrow, Effect(Atom("on", (b, WILD)), (Lit(Atom("p", (b,))),))) == set()
+    assert deletes(narrow, Effect(Atom("on", (y, WILD)))) == set()
+    assert deletes(narrow, Effect(Atom("on", (b, y)))) == set()
+    assert deletes(narrow, Effect(Atom("on", (b, WILD), neg=True))) == set()
+    # two that cover each other: the later goes, one stays
+    assert deletes(Effect(Atom("on", (b, WILD))), Effect(Atom("on", (b, Var("Z"))))) == {1}

@@ -12,11 +12,24 @@ never deletes), since an encoding may or may not write them.
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 from macrogen.check.match import Item
-from macrogen.model import NOT, POS, ActionSchema, Atom, BodyLit, Cmp, Effect, Lit, Rule, Var
+from macrogen.model import (
+    NOT,
+    POS,
+    ActionSchema,
+    Atom,
+    BodyLit,
+    Cmp,
+    Effect,
+    Lit,
+    Rule,
+    Var,
+    term_vars,
+)
 
 __all__ = ["Side", "Unit", "side_of"]
 
@@ -116,14 +129,47 @@ class _Norm:
         return items
 
 
+def _covers(general: Effect, e: Effect, params: Sequence[str]) -> bool:
+    """``general`` deletes every atom that ``e`` deletes, wherever the action applies: it
+    has no condition, and each of its arguments is ``_``, a variable of its own that occurs
+    once, or ``e``'s argument there over the action's parameters only."""
+    g, a = general.atom, e.atom
+    if general.condition or g.signature != a.signature:
+        return False
+    once = Counter(v for t in g.args for v in term_vars(t))
+    for x, y in zip(g.args, a.args, strict=True):
+        if isinstance(x, Var) and (x.is_wild or (x.name not in params and once[x.name] == 1)):
+            continue
+        if x != y or set(term_vars(x)) - set(params):
+            return False
+    return True
+
+
+def _subsumed(schema: ActionSchema) -> set[int]:
+    """The deletes that another of the action's deletes covers (:func:`_covers`; of two that
+    cover each other, the later): the atoms deleted are the same without them, as a frame
+    exception and as a strong negation alike. The composer writes `move(B,X) ; move(B,Y)`'s
+    first delete as `on(B,D) : D != Y` beside the second's `on(B,_)`."""
+    ds, params = schema.delete, schema.params
+    return {
+        i
+        for i, e in enumerate(ds)
+        if any(
+            j != i and _covers(g, e, params) and (j < i or not _covers(e, g, params))
+            for j, g in enumerate(ds)
+        )
+    }
+
+
 def _effects(n: _Norm, schema: ActionSchema) -> Iterable[Unit]:
+    subsumed = _subsumed(schema)
     for kind, effects in (
         ("add", schema.add),
         ("delete", schema.delete),
         ("conditional", schema.conditional),
     ):
-        for e in effects:
-            if _noop(e, kind, schema):
+        for i, e in enumerate(effects):
+            if _noop(e, kind, schema) or (kind == "delete" and i in subsumed):
                 continue
             cond = [n.lit(c) for c in e.condition]
             items = [("head", Lit(e.atom)), *((_tag(c, n.state), c) for c in cond)]
