@@ -16,6 +16,7 @@ import pytest
 from macrogen.check import check
 from macrogen.check.report import Verdict
 from macrogen.compose.registry import _feeds
+from macrogen.errors import CompositionError
 from macrogen.model import Signature
 from macrogen.parse import read_domain_text
 from macrogen.pipeline import compile_macros
@@ -79,3 +80,101 @@ def test_reads_in_an_aggregate_count_and_arity_and_negation_tell() -> None:
     assert _feeds(domain, Signature("shifted", 3, negated=True)) == set()
     plain = read_domain_text((WHEEL / "wheel.lp").read_text(), "wheel.lp")
     assert _feeds(plain, SHIFTED) == {("at", 2)}
+
+
+# Aggregates over a step auxiliary. At the macro's step the auxiliary holds the copies the
+# macro keeps; a step of the sequence sees only its own action's atoms (one action a step).
+# `spin ; jam` with jam's count over shifted/3 was composed without a word and checked NOT
+# EQUIVALENT (36 differences, the effect and the precondition alike): jam defines no shifted/3,
+# so its count is over no atom (`0 = #count{ }`).
+COUNTED = "#count{ S : shifted(S,Q,T) }"
+CARRIED = {
+    "effect": f"{JAM[:-1]}, {COUNTED} = 0.",
+    "precondition": f"{JAM}\n:- jam(W,T), {COUNTED} > 0.",
+}
+# spin's own count over shifted/3: crowded(W) when two seats of W move
+CROWDED = (
+    f"{JAM}\ncrowded(W,T+1) :- spin(W,T), #count{{ S : shifted(S,Q,T), seat(S,W) }} > 1.\n"
+    "crowded(W,T+1) :- crowded(W,T), time(T), T < timemax."
+)
+
+
+@pytest.mark.parametrize("case", sorted(CARRIED))
+def test_an_aggregate_over_an_auxiliary_its_step_does_not_define(tmp_path: Path, case: str) -> None:
+    assert _differences(tmp_path, _wheel(JAM, CARRIED[case]), "wheel.macros") == 0
+
+
+@pytest.mark.parametrize("spec", ["sj(W,V) = spin(W) ; jam(V)", "js(V,W) = jam(V) ; spin(W)"])
+def test_an_aggregate_over_the_own_auxiliary_of_the_only_step_defining_it(
+    tmp_path: Path, spec: str
+) -> None:
+    """spin's count reads the macro's shifted/3, which is spin's copy on spin's state."""
+    macros = tmp_path / "m.macros"
+    macros.write_text(f"macro {spec}.\n")
+    assert _differences(tmp_path, _wheel(JAM, CROWDED), str(macros)) == 0
+
+
+def test_an_aggregate_over_an_auxiliary_two_steps_define_is_refused(tmp_path: Path) -> None:
+    """spin ; spin: the macro's shifted/3 is the second spin's, the first one's count would
+    read it (the copies of both would be no better)."""
+    base = tmp_path / "wheel.lp"
+    base.write_text(_wheel(JAM, CROWDED))
+    with pytest.raises(CompositionError) as err:
+        compile_macros(str(base), str(WHEEL / "spin2.macros"))
+    assert err.value.location is not None
+    assert (err.value.location.file, err.value.location.line) == (str(base), 14)
+    message = str(err.value)
+    assert message.startswith(f"{base}:14:1: macro 'spin2' (")
+    assert (
+        "the aggregate in this effect rule of step 1 (spin) reads the auxiliary shifted/3"
+        in message
+    )
+    assert "step 2 (spin) defines it too" in message
+
+
+def test_an_aggregate_over_an_auxiliary_whose_copy_goes_is_refused(tmp_path: Path) -> None:
+    """spin ; calm, calm deleting crowded/1: the macro leaves spin's copy of shifted/3 out
+    (it would fire spin's effect on crowded/1 at the macro's end), so spin's count would
+    read no atom of it."""
+    calm = (
+        f"{CROWDED.rsplit(chr(10), 1)[0]}\n"
+        "{ calm(W,T) } :- wheel(W), time(T), T < timemax, not stuck(W,T).\n"
+        "crowded(W,T+1) :- crowded(W,T), not calm(W,T), time(T), T < timemax."
+    )
+    base = tmp_path / "wheel.lp"
+    base.write_text(_wheel(JAM, calm))
+    macros = tmp_path / "m.macros"
+    macros.write_text("macro sc(W) = spin(W) ; calm(W).\n")
+    with pytest.raises(CompositionError) as err:
+        compile_macros(str(base), str(macros))
+    assert str(err.value).startswith(f"{base}:14:1: macro 'sc' (")
+    assert "step 1 (spin) reads the auxiliary shifted/3" in str(err.value)
+    assert "the macro leaves out the step's copy" in str(err.value)
+
+
+def test_an_aggregate_over_an_auxiliary_no_step_defines_composes(tmp_path: Path) -> None:
+    """jam ; jam: no step defines shifted/3, so at the macro's step it is as empty as each
+    jam sees it (one action a step) and the count carries over exactly."""
+    text = _wheel(JAM, CARRIED["effect"])
+    macros = tmp_path / "jj.macros"
+    macros.write_text("macro jj(W,V) = jam(W) ; jam(V).\n")
+    assert _differences(tmp_path, text, str(macros)) == 0
+
+
+def test_an_aggregate_of_another_action_keeps_the_copy(tmp_path: Path) -> None:
+    """lock's count over shifted/3 is no effect that spin's copy can fire at the macro's step
+    (lock(W,T) must hold too): before, spin ; jam dropped the copy, and with it the frame's
+    exception of at/3 (36 differences)."""
+    lock = (
+        f"{JAM}\n{{ lock(W,T) }} :- wheel(W), time(T), T < timemax, not stuck(W,T).\n"
+        f"stuck(W,T+1) :- lock(W,T), {COUNTED} = 0."
+    )
+    text = _wheel(JAM, lock)
+    assert _feeds(read_domain_text(text, "wheel.lp"), SHIFTED) == {("at", 2), ("stuck", 1)}
+    assert _differences(tmp_path, text, "wheel.macros") == 0
+
+
+def test_an_aggregate_over_a_fluent_reads_the_intermediate_state(tmp_path: Path) -> None:
+    """jam's count over at/3 after spin moved the seats: read on spin's result."""
+    counted = f"{JAM[:-1]}, #count{{ S : at(S,0,T), seat(S,W) }} = 0."
+    assert _differences(tmp_path, _wheel(JAM, counted), "wheel.macros") == 0

@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from macrogen.compose.aux_reads import carry_aux_reads
 from macrogen.compose.bindings import Binder
 from macrogen.compose.checks import check_consistent, check_static, check_types, head
 from macrogen.compose.effects import Effects
@@ -67,6 +68,7 @@ def compose(
     steps = binder.bind_all()
     frame = Frame(spec.name, spec.location, head(spec, steps), steps)
     check_types(spec.name, domain, steps)
+    carry_aux_reads(domain, frame)
     stages = Stages(frame, model, Changes(model, steps))
     diseq = Disequalities()
     diseq.add(s for b in steps for s in b.schema.static)

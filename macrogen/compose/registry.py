@@ -17,17 +17,33 @@ from macrogen.compose.terms import TIME, add_new
 from macrogen.model import Atom, Domain, Fn, Role, Rule, Signature, Term, map_terms
 
 
-def _feeds(domain: Domain, aux: Signature) -> set[tuple[str, int]]:
+def _feeds(domain: Domain, aux: Signature, action: str | None = None) -> set[tuple[str, int]]:
     """The fluents (name, arity without time) whose effect rules, as written, read the
     auxiliary ``aux`` (name and arity with time) in their bodies: the study's
     `hasAngle(L,A,T+1) :- affected(L,A,_,T)`, or a `#count{ .. : affected(..) }`. The parser
     unfolds the auxiliary out of the rule; :attr:`Statement.reads` keeps what it read. A
-    term `p(affected(X))`, a string or a comment that spells the name is no read."""
+    term `p(affected(X))`, a string or a comment that spells the name is no read.
+
+    With ``action``: only the rules that a copy of ``action``'s auxiliary at the macro's step
+    can fire, those the parser reads as ``action``'s (it unfolds the auxiliary into them). A
+    rule of another action, `stuck(W,T+1) :- lock(W,T), #count{ S : shifted(S,Q,T) } = 0`,
+    needs that action at the macro's step too."""
     return {
         (st.fluent.name, st.fluent.arity - 1)
         for st in domain.statements
-        if st.role == Role.EFFECT and st.fluent is not None and aux in st.reads
+        if st.role == Role.EFFECT
+        and st.fluent is not None
+        and aux in st.reads
+        and (action is None or action in st.actions)
     }
+
+
+def copy_dropped(domain: Domain, r: Rule, b: Bound, steps: Sequence[Bound]) -> bool:
+    """Step ``b``'s copy of its registry rule ``r`` is left out of the macro: at the macro's
+    step it would fire an effect rule of a fluent that a step from ``b`` on changes."""
+    assert isinstance(r.head, Atom)  # the parser registers only rules that derive an atom
+    fed = _feeds(domain, r.head.signature, b.action.name)
+    return bool(fed & touched(steps[b.index :]))
 
 
 def registry(
@@ -38,7 +54,6 @@ def registry(
     mterm_t = Fn(frame.name, (*mterm.args, TIME))
     out: list[Rule] = []
     for b in steps:
-        later = touched(steps[b.index :])
         aterm = Fn(b.action.name, b.args)
         aterm_t = Fn(b.action.name, (*b.args, TIME))
 
@@ -50,7 +65,7 @@ def registry(
         for r in b.schema.registry:
             # the parser registers only rules that derive an atom
             assert isinstance(r.head, Atom)
-            if domain is not None and _feeds(domain, r.head.signature) & later:
+            if domain is not None and copy_dropped(domain, r, b, steps):
                 # an auxiliary that the base's effect rules read (the study's `affected`):
                 # copied at the macro's step it would add this step's effect at the macro's
                 # end, although a later step changes that fluent (the intermediate states
