@@ -86,11 +86,16 @@ def test_reads_in_an_aggregate_count_and_arity_and_negation_tell() -> None:
 # macro keeps; a step of the sequence sees only its own action's atoms (one action a step).
 # `spin ; jam` with jam's count over shifted/3 was composed without a word and checked NOT
 # EQUIVALENT (36 differences, the effect and the precondition alike): jam defines no shifted/3,
-# so its count is over no atom (`0 = #count{ }`).
+# so its count is over no atom (`0 = #count{ }`), `not shifted(..)` holds, `shifted(..)` not.
 COUNTED = "#count{ S : shifted(S,Q,T) }"
 CARRIED = {
     "effect": f"{JAM[:-1]}, {COUNTED} = 0.",
     "precondition": f"{JAM}\n:- jam(W,T), {COUNTED} > 0.",
+    # a plain literal is no better: 36, 18 and 36 differences before
+    "literal, negative": f"{JAM[:-1]}, not shifted(S,_,T), seat(S,W).",
+    "literal, positive": f"{JAM[:-1]}, seat(S,W), shifted(S,Q,T).",
+    "literal, precondition": f"{JAM}\n:- jam(W,T), shifted(S,Q,T), seat(S,W).",
+    "conditional literal": f"{JAM[:-1]}, seat(S,W) : shifted(S,Q,T).",
 }
 # spin's own count over shifted/3: crowded(W) when two seats of W move
 CROWDED = (
@@ -100,7 +105,7 @@ CROWDED = (
 
 
 @pytest.mark.parametrize("case", sorted(CARRIED))
-def test_an_aggregate_over_an_auxiliary_its_step_does_not_define(tmp_path: Path, case: str) -> None:
+def test_a_read_of_an_auxiliary_its_step_does_not_define(tmp_path: Path, case: str) -> None:
     assert _differences(tmp_path, _wheel(JAM, CARRIED[case]), "wheel.macros") == 0
 
 

@@ -1,19 +1,21 @@
-"""Aggregates and conditional literals of a step that read a step auxiliary: carried exactly
-or refused.
+"""Literals, aggregates and conditional literals of a step that read a step auxiliary:
+carried exactly or refused.
 
 In: the domain and the macro's frame (its bound steps). Out: the steps' schemas with each such
 literal as its step sees it, or a :class:`CompositionError` at the rule that reads it.
 
 A step auxiliary (``shifted(S,Q,T)``, the study's ``affected``) is defined by an action at its
 own step: in the sequence step ``k`` sees only the atoms of its own action (one action a
-step), read on its own state. The parser unfolds a plain read of it into the rule; inside an
-aggregate or a conditional literal it keeps the atom, which the macro would read at its own
-step, where it holds the copies that the macro keeps (:mod:`macrogen.compose.registry`).
-So, for a literal of step ``k`` over auxiliary ``X``:
+step), read on its own state. The parser unfolds a plain read of it into a rule of the action
+that defines it; in another action's rule, and inside an aggregate or a conditional literal,
+it keeps the atom, which the macro would read at its own step, where it holds the copies that
+the macro keeps (:mod:`macrogen.compose.registry`). So, for a literal of step ``k`` over
+auxiliary ``X``:
 
 * step ``k``'s action does not define ``X``: step ``k`` sees no atom of it, and the literal
-  is rewritten so: an aggregate element that needs ``X`` goes, ``not X(..)`` is true (jam's
-  ``#count{ S : shifted(S,Q,T) } = 0`` after spin is ``0 = #count{ }``);
+  is rewritten so: an aggregate element that needs ``X`` goes, ``not X(..)`` is true,
+  ``X(..)`` false, and an effect or a constraint that needs it goes (jam's ``#count{ S :
+  shifted(S,Q,T) } = 0`` after spin is ``0 = #count{ }``);
 * step ``k`` defines ``X``, no other step does and the macro keeps step ``k``'s copy (read on
   step ``k``'s state): the macro's ``X`` is step ``k``'s, the literal stays;
 * anything else is refused (it would need step ``k``'s definition put into the literal).
@@ -21,6 +23,7 @@ So, for a literal of step ``k`` over auxiliary ``X``:
 
 from __future__ import annotations
 
+from contextlib import suppress
 from dataclasses import replace
 
 from macrogen.compose.macro import Bound, Frame
@@ -67,22 +70,52 @@ class _Carrier:
         s = self.b.schema
         return replace(
             s,
-            add=tuple(self._effect(e) for e in s.add),
-            conditional=tuple(self._effect(e) for e in s.conditional),
-            delete=tuple(self._effect(e) for e in s.delete),
-            constraints=tuple(self._constraint(c) for c in s.constraints),
-            pre_other=self._lits(s.pre_other, self.b.action.location, "choice rule"),
+            add=self._effects(s.add),
+            conditional=self._effects(s.conditional),
+            delete=self._effects(s.delete),
+            constraints=tuple(c for c in map(self._constraint, s.constraints) if c is not None),
+            pre_other=self._choice(s.pre_other),
         )
 
-    def _effect(self, e: Effect) -> Effect:
-        return replace(e, condition=self._lits(e.condition, e.location, "effect rule"))
+    def _effects(self, effects: tuple[Effect, ...]) -> tuple[Effect, ...]:
+        out = []
+        for e in effects:
+            with suppress(_Never):  # raised: the effect's rule never fires at this step
+                out.append(replace(e, condition=self._lits(e.condition, e.location, "effect rule")))
+        return tuple(out)
 
-    def _constraint(self, c: LocalConstraint) -> LocalConstraint:
-        helpers = tuple(
-            Rule(h.head, self._lits(h.body, c.location, "constraint"), h.location)
-            for h in c.helpers
-        )
-        return replace(c, body=self._lits(c.body, c.location, "constraint"), helpers=helpers)
+    def _constraint(self, c: LocalConstraint) -> LocalConstraint | None:
+        try:
+            body = self._lits(c.body, c.location, "constraint")
+        except _Never:
+            return None  # the constraint never fires at this step
+        helpers = []
+        for h in c.helpers:
+            with suppress(_Never):  # raised: nor does this helper rule
+                helpers.append(
+                    Rule(h.head, self._lits(h.body, c.location, "constraint"), h.location)
+                )
+        return replace(c, body=body, helpers=tuple(helpers))
+
+    def _choice(self, lits: tuple[BodyLit, ...]) -> tuple[BodyLit, ...]:
+        where = self.b.action.location
+        try:
+            return self._lits(lits, where, "choice rule")
+        except _Never:
+            lit = next(x for x in lits if self._aux_read(x))
+            cause = "the step does not define it, so the step could never occur"
+            raise self._refusal(lit, self._aux_read(lit)[0], "choice rule", cause, where) from None
+
+    def _aux_read(self, lit: BodyLit) -> list[Signature]:
+        """The step auxiliaries ``lit`` reads (a plain literal of a schema has no time)."""
+        if isinstance(lit, Lit):
+            a = lit.atom
+            sig = Signature(a.pred, len(a.args) + 1, a.neg)
+            static = Signature(a.pred, len(a.args)) in self.domain.statics
+            return [sig] if sig in self.aux and not static else []
+        if isinstance(lit, Agg | CondLit):
+            return sorted({a.signature for a, _ in body_atoms(lit)} & self.aux)
+        return []
 
     def _lits(
         self, lits: tuple[BodyLit, ...], where: SourceLocation | None, what: str
@@ -90,10 +123,9 @@ class _Carrier:
         out: list[BodyLit] = []
         for lit in lits:
             carried: BodyLit | None = lit
-            if isinstance(lit, Agg | CondLit):
-                for sig in sorted({a.signature for a, _ in body_atoms(lit)} & self.aux):
-                    if carried is not None:
-                        carried = self._carry(carried, sig, where, what)
+            for sig in self._aux_read(lit):
+                if carried is not None:
+                    carried = self._carry(carried, sig, where, what)
             if carried is not None:
                 out.append(carried)
         return tuple(out)
@@ -128,6 +160,8 @@ class _Carrier:
             ("conditional literal", "a conditional literal")
             if isinstance(lit, CondLit)
             else ("aggregate", "an aggregate")
+            if isinstance(lit, Agg)
+            else ("literal", "a literal")
         )
         b, frame = self.b, self.frame
         return CompositionError(
@@ -156,13 +190,22 @@ def _condition_without(cond: tuple[Lit | Cmp, ...], sig: Signature) -> tuple[Lit
     return tuple(c for c in cond if not _reads(c, sig))
 
 
+class _Never(Exception):
+    """A literal that never holds at the step: its rule never fires there."""
+
+
 class _Shape(Exception):
     """A literal this does not rewrite: a set aggregate, ``sig`` as a conditional literal's
     head."""
 
 
 def _without(lit: BodyLit, sig: Signature) -> BodyLit | None:
-    """``lit`` where ``sig`` has no atom; None when that makes it true whatever the state."""
+    """``lit`` where ``sig`` has no atom; None when that makes it true whatever the state,
+    :class:`_Never` when it makes it false."""
+    if isinstance(lit, Lit):
+        if lit.sign != NOT:
+            raise _Never
+        return None
     if isinstance(lit, CondLit):
         if lit.lit.atom.signature == sig:
             raise _Shape
