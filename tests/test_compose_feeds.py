@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import clingo
 import pytest
 
 from macrogen.check import check
@@ -107,6 +108,35 @@ CROWDED = (
 @pytest.mark.parametrize("case", sorted(CARRIED))
 def test_a_read_of_an_auxiliary_its_step_does_not_define(tmp_path: Path, case: str) -> None:
     assert _differences(tmp_path, _wheel(JAM, CARRIED[case]), "wheel.macros") == 0
+
+
+# spin's own constraints over shifted/3: the parser makes it the constraint's helper, which
+# the macro renames for the constraint; before, the macro then had no copy of shifted/3 for
+# the frame of at/3 (36, 12 and 12 differences)
+OWN = {
+    "literal": ":- spin(W,T), seat(S,W), not shifted(S,_,T).",
+    "aggregate": ":- spin(W,T), #count{ S : shifted(S,Q,T), seat(S,W) } > 1.",
+    "aggregate, compared": ":- spin(W,T), #count{ S : shifted(S,Q,T), seat(S,W), Q = 0 } > 0.",
+}
+
+
+@pytest.mark.parametrize("case", sorted(OWN))
+def test_a_constraint_over_the_own_auxiliary_keeps_the_copy(tmp_path: Path, case: str) -> None:
+    assert _differences(tmp_path, _wheel(JAM, f"{JAM}\n{OWN[case]}"), "wheel.macros") == 0
+
+
+def test_a_constraint_on_a_static_with_an_own_variable_is_no_static_condition(
+    tmp_path: Path,
+) -> None:
+    """`:- jam(W,T), seat(S,W).` (no seat on W) after a rewrite or as written: folded into
+    the choice rule it was `not seat(S_s2,W)`, which clingo refused as unsafe."""
+    base = tmp_path / "wheel.lp"
+    base.write_text(_wheel(JAM, f"{JAM}\n:- jam(W,T), seat(S,W)."))
+    text = compile_macros(str(base), str(WHEEL / "wheel.macros")).text()
+    ctl = clingo.Control(["--warn=none"])
+    ctl.add("base", [], text + (WHEEL / "wheel_inst.lp").read_text())
+    ctl.ground([("base", [])])  # raised on the unsafe rule before
+    assert "not seat(" not in text.split("%@macro spin_jam")[1]
 
 
 @pytest.mark.parametrize("spec", ["sj(W,V) = spin(W) ; jam(V)", "js(V,W) = jam(V) ; spin(W)"])

@@ -27,7 +27,7 @@ from contextlib import suppress
 from dataclasses import replace
 
 from macrogen.compose.macro import Bound, Frame
-from macrogen.compose.registry import copy_dropped
+from macrogen.compose.registry import copy_dropped, shared
 from macrogen.errors import CompositionError, SourceLocation
 from macrogen.model import (
     NOT,
@@ -51,7 +51,12 @@ from macrogen.walk import body_atoms
 def carry_aux_reads(domain: Domain, frame: Frame) -> None:
     """Rewrite (or refuse) each step's aggregates and conditional literals over a step
     auxiliary so that the macro reads them as the step sees them."""
-    aux = {r.head.signature for a in domain.actions for r in a.registry if isinstance(r.head, Atom)}
+    aux = {
+        r.head.signature
+        for a in domain.actions
+        for r in (*a.registry, *(h for c in a.constraints for h in c.helpers))
+        if isinstance(r.head, Atom)
+    }
     if aux:
         for b in frame.steps:
             b.schema = _Carrier(domain, frame, b, aux).schema()
@@ -68,12 +73,23 @@ class _Carrier:
 
     def schema(self) -> ActionSchema:
         s = self.b.schema
+        copies = shared(self.domain, self.b)
+        constraints = [self._constraint(c) for c in s.constraints]
+        # a constraint that never fires goes, its helpers that other rules read stay copies
+        kept = [
+            h
+            for c, new in zip(s.constraints, constraints, strict=True)
+            if new is None
+            for h in c.helpers
+            if h in copies and h not in s.registry
+        ]
         return replace(
             s,
             add=self._effects(s.add),
             conditional=self._effects(s.conditional),
             delete=self._effects(s.delete),
-            constraints=tuple(c for c in map(self._constraint, s.constraints) if c is not None),
+            constraints=tuple(c for c in constraints if c is not None),
+            registry=(*s.registry, *kept),
             pre_other=self._choice(s.pre_other),
         )
 
@@ -85,17 +101,14 @@ class _Carrier:
         return tuple(out)
 
     def _constraint(self, c: LocalConstraint) -> LocalConstraint | None:
+        # a plain literal of the constraint's own helper is renamed to the macro's copy on
+        # the step's state (macrogen.compose.constraints): exact as it is
+        own = {h.head.signature for h in c.helpers if isinstance(h.head, Atom)}
         try:
-            body = self._lits(c.body, c.location, "constraint")
+            body = self._lits(c.body, c.location, "constraint", own)
         except _Never:
             return None  # the constraint never fires at this step
-        helpers = []
-        for h in c.helpers:
-            with suppress(_Never):  # raised: nor does this helper rule
-                helpers.append(
-                    Rule(h.head, self._lits(h.body, c.location, "constraint"), h.location)
-                )
-        return replace(c, body=body, helpers=tuple(helpers))
+        return replace(c, body=body)
 
     def _choice(self, lits: tuple[BodyLit, ...]) -> tuple[BodyLit, ...]:
         where = self.b.action.location
@@ -118,12 +131,18 @@ class _Carrier:
         return []
 
     def _lits(
-        self, lits: tuple[BodyLit, ...], where: SourceLocation | None, what: str
+        self,
+        lits: tuple[BodyLit, ...],
+        where: SourceLocation | None,
+        what: str,
+        own: frozenset[Signature] | set[Signature] = frozenset(),
     ) -> tuple[BodyLit, ...]:
         out: list[BodyLit] = []
         for lit in lits:
             carried: BodyLit | None = lit
             for sig in self._aux_read(lit):
+                if isinstance(lit, Lit) and sig in own:
+                    continue
                 if carried is not None:
                     carried = self._carry(carried, sig, where, what)
             if carried is not None:
@@ -140,7 +159,11 @@ class _Carrier:
                 if other.index != b.index and _defines(other, sig):
                     cause = f"step {other.index} ({other.action.name}) defines it too"
                     raise self._refusal(lit, sig, what, cause, where)
-            if any(copy_dropped(self.domain, r, b, self.frame.steps) for r in _defines(b, sig)):
+            copies = shared(self.domain, b)
+            if any(
+                r not in copies or copy_dropped(self.domain, r, b, self.frame.steps)
+                for r in _defines(b, sig)
+            ):
                 cause = "the macro leaves out the step's copy (a later step changes what it feeds)"
                 raise self._refusal(lit, sig, what, cause, where)
             return lit
@@ -175,7 +198,9 @@ class _Carrier:
 
 
 def _defines(b: Bound, sig: Signature) -> list[Rule]:
-    return [r for r in b.schema.registry if isinstance(r.head, Atom) and r.head.signature == sig]
+    """Step ``b``'s rules for ``sig``: registry rules and helpers of its constraints."""
+    rules = (*b.schema.registry, *(h for c in b.schema.constraints for h in c.helpers))
+    return [r for r in rules if isinstance(r.head, Atom) and r.head.signature == sig]
 
 
 def _reads(c: Lit | Cmp, sig: Signature) -> bool:

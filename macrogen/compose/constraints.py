@@ -9,6 +9,8 @@ its helpers renamed for this macro (``m__helper_k``, written into the frame).
 
 from __future__ import annotations
 
+from collections.abc import Collection
+
 from macrogen.compose.macro import Bound, Frame
 from macrogen.compose.stages import Stages
 from macrogen.compose.states import StateModel
@@ -16,11 +18,17 @@ from macrogen.compose.terms import TIME
 from macrogen.model import NOT, POS, Atom, BodyLit, Cmp, Lit, LocalConstraint, Rule, Signature
 
 
-def as_static(c: LocalConstraint, model: StateModel) -> BodyLit | None:
-    """The negation of a local constraint that reads one static literal, else None."""
+def as_static(
+    c: LocalConstraint, model: StateModel, params: Collection[str] = ()
+) -> BodyLit | None:
+    """The negation of a local constraint that reads one static literal over the macro's
+    ``params``, else None (`:- a(W,T), seat(S,W).` says no S: folded into the choice rule,
+    `not seat(S,W)` would leave S unsafe)."""
     if c.helpers or len(c.body) != 1:
         return None
     (b,) = c.body
+    if set(b.vars()) - {TIME.name, *params}:
+        return None
     if isinstance(b, Cmp):
         return b.negated()
     if isinstance(b, Lit) and not model.state_atom(b.atom):

@@ -62,7 +62,7 @@ class Preconditions:
         # what earlier steps require (X != Y) is known when regressing later ones
         self.diseq.add(self.out.extra)
         for c in b.schema.constraints:
-            folded = as_static(c, self.stages.model)
+            folded = as_static(c, self.stages.model, self.frame.params)
             if folded is not None:
                 # `:- a(..), L != J.` is the condition L = J of the choice: grounding the
                 # macro's choice rule then skips what the constraint would throw away

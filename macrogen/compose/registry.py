@@ -38,6 +38,27 @@ def _feeds(domain: Domain, aux: Signature, action: str | None = None) -> set[tup
     }
 
 
+def shared(domain: Domain | None, b: Bound) -> list[Rule]:
+    """Step ``b``'s rules of auxiliaries that a macro copies under their own names: its
+    registry, and the helpers of its local constraints that another rule also reads (the
+    frame's exception `not shifted(S,_,T)`, an effect rule). A macro renames a helper for its
+    constraint; without the copy, the frame would keep what the step moves."""
+    out = list(b.schema.registry)
+    if domain is None:
+        return out
+    read = {
+        sig
+        for st in domain.statements
+        if st.role not in (Role.LOCAL, Role.HELPER)
+        for sig in st.reads
+    }
+    for c in b.schema.constraints:
+        for h in c.helpers:
+            if isinstance(h.head, Atom) and h.head.signature in read:
+                add_new(out, [h])
+    return out
+
+
 def copy_dropped(domain: Domain, r: Rule, b: Bound, steps: Sequence[Bound]) -> bool:
     """Step ``b``'s copy of its registry rule ``r`` is left out of the macro: at the macro's
     step it would fire an effect rule of a fluent that a step from ``b`` on changes."""
@@ -62,7 +83,7 @@ def registry(
                 return mterm
             return mterm_t if x == aterm_t else None
 
-        for r in b.schema.registry:
+        for r in shared(domain, b):
             # the parser registers only rules that derive an atom
             assert isinstance(r.head, Atom)
             if domain is not None and copy_dropped(domain, r, b, steps):
