@@ -49,8 +49,9 @@ from macrogen.walk import body_atoms
 
 
 def carry_aux_reads(domain: Domain, frame: Frame) -> None:
-    """Rewrite (or refuse) each step's aggregates and conditional literals over a step
-    auxiliary so that the macro reads them as the step sees them."""
+    """Rewrite (or refuse) each step's literals, aggregates and conditional literals over a
+    step auxiliary (a registry rule's or a constraint helper's head) so that the macro reads
+    them as the step sees them."""
     aux = {
         r.head.signature
         for a in domain.actions
