@@ -8,29 +8,63 @@ the step.
 
 from __future__ import annotations
 
-import re
 from collections.abc import Sequence
 
 from macrogen.compose.macro import Bound, Frame
 from macrogen.compose.stages import Stages
 from macrogen.compose.states import touched
 from macrogen.compose.terms import TIME, add_new
-from macrogen.model import Atom, Domain, Fn, Rule, Term, map_terms
+from macrogen.model import Atom, Domain, Fn, Role, Rule, Signature, Term, map_terms
 
 
-def _feeds(domain: Domain, pred: str) -> set[tuple[str, int]]:
-    """The fluents (name, arity without time) whose effect rules, as written, read ``pred``:
-    the study's `hasAngle(L,A,T+1) :- affected(L,A,_,T)` (the parser unfolds the auxiliary,
-    so the rule's own text says it)."""
-    word = re.compile(rf"(?<![\w']){re.escape(pred)}\(")
-    out: set[tuple[str, int]] = set()
-    for st in domain.statements:
-        if st.role != "effect" or st.fluent is None:
-            continue
-        _, sep, body = st.text.partition(":-")
-        if sep and word.search(body):
-            out.add((st.fluent.name, st.fluent.arity - 1))
+def _feeds(domain: Domain, aux: Signature, action: str | None = None) -> set[tuple[str, int]]:
+    """The fluents (name, arity without time) whose effect rules, as written, read the
+    auxiliary ``aux`` (name and arity with time) in their bodies: the study's
+    `hasAngle(L,A,T+1) :- affected(L,A,_,T)`, or a `#count{ .. : affected(..) }`. The parser
+    unfolds the auxiliary out of the rule; :attr:`Statement.reads` keeps what it read. A
+    term `p(affected(X))`, a string or a comment that spells the name is no read.
+
+    With ``action``: only the rules that a copy of ``action``'s auxiliary at the macro's step
+    can fire, those the parser reads as ``action``'s (it unfolds the auxiliary into them). A
+    rule of another action, `stuck(W,T+1) :- lock(W,T), #count{ S : shifted(S,Q,T) } = 0`,
+    needs that action at the macro's step too."""
+    return {
+        (st.fluent.name, st.fluent.arity - 1)
+        for st in domain.statements
+        if st.role == Role.EFFECT
+        and st.fluent is not None
+        and aux in st.reads
+        and (action is None or action in st.actions)
+    }
+
+
+def shared(domain: Domain | None, b: Bound) -> list[Rule]:
+    """Step ``b``'s rules of auxiliaries that a macro copies under their own names: its
+    registry, and the helpers of its local constraints that another rule also reads (the
+    frame's exception `not shifted(S,_,T)`, an effect rule). A macro renames a helper for its
+    constraint; without the copy, the frame would keep what the step moves."""
+    out = list(b.schema.registry)
+    if domain is None:
+        return out
+    read = {
+        sig
+        for st in domain.statements
+        if st.role not in (Role.LOCAL, Role.HELPER)
+        for sig in st.reads
+    }
+    for c in b.schema.constraints:
+        for h in c.helpers:
+            if isinstance(h.head, Atom) and h.head.signature in read:
+                add_new(out, [h])
     return out
+
+
+def copy_dropped(domain: Domain, r: Rule, b: Bound, steps: Sequence[Bound]) -> bool:
+    """Step ``b``'s copy of its registry rule ``r`` is left out of the macro: at the macro's
+    step it would fire an effect rule of a fluent that a step from ``b`` on changes."""
+    assert isinstance(r.head, Atom)  # the parser registers only rules that derive an atom
+    fed = _feeds(domain, r.head.signature, b.action.name)
+    return bool(fed & touched(steps[b.index :]))
 
 
 def registry(
@@ -41,7 +75,6 @@ def registry(
     mterm_t = Fn(frame.name, (*mterm.args, TIME))
     out: list[Rule] = []
     for b in steps:
-        later = touched(steps[b.index :])
         aterm = Fn(b.action.name, b.args)
         aterm_t = Fn(b.action.name, (*b.args, TIME))
 
@@ -50,10 +83,10 @@ def registry(
                 return mterm
             return mterm_t if x == aterm_t else None
 
-        for r in b.schema.registry:
+        for r in shared(domain, b):
             # the parser registers only rules that derive an atom
             assert isinstance(r.head, Atom)
-            if domain is not None and _feeds(domain, r.head.pred) & later:
+            if domain is not None and copy_dropped(domain, r, b, steps):
                 # an auxiliary that the base's effect rules read (the study's `affected`):
                 # copied at the macro's step it would add this step's effect at the macro's
                 # end, although a later step changes that fluent (the intermediate states
