@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import os
 import pkgutil
 import sys
 import unicodedata
@@ -24,11 +25,12 @@ from collections.abc import Sequence
 
 from macrogen import commands
 from macrogen.errors import MacrogenError
-from macrogen.processes import exit_status, signals_interrupt
+from macrogen.processes import ChildError, exit_status, signals_interrupt
 
 __all__ = ["HELP", "build_parser", "main"]
 
 # The order of `macrogen --help`; any other module of macrogen.commands follows these.
+INTERNAL_ERROR = 70  # sysexits' EX_SOFTWARE: a defect of macrogen, not of the input
 _ORDER = (
     "demo",
     "generate",
@@ -157,6 +159,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             for problem in getattr(err, "problems", (err,)):  # several: a line each
                 print(_one_line(f"{prefix}{problem}"), file=sys.stderr)
             return int(getattr(err, "exit_status", 2))
+        except ChildError as err:
+            # a defect of macrogen in a child process: one line here (the whole traceback
+            # with MACROGEN_DEBUG=1), never a Python traceback for the user to decode
+            if os.environ.get("MACROGEN_DEBUG"):
+                print(err, file=sys.stderr)
+            last = str(err).strip().splitlines()[-1] if str(err).strip() else "no detail"
+            print(
+                f"macrogen {args.command}: internal error, a defect of macrogen (please report "
+                f"it with the command line; MACROGEN_DEBUG=1 shows where): {_one_line(last)}",
+                file=sys.stderr,
+            )
+            return INTERNAL_ERROR
         except KeyboardInterrupt as stop:
             what = "terminated" if exit_status(stop) == 143 else "interrupted"
             print(f"macrogen {args.command}: {what}", file=sys.stderr)

@@ -277,6 +277,13 @@ def _child_main(
                 answer = ("memout", str(exc))
             else:
                 answer = ("crash", traceback.format_exc())
+        except SystemError as exc:
+            # CPython's word for a C extension that failed without setting an exception:
+            # under an address-space limit, clingo's binding could not allocate even that
+            if memory_mb is not None:
+                answer = ("memout", f"SystemError: {exc}")
+            else:
+                answer = ("crash", traceback.format_exc())
         except BaseException:
             answer = ("crash", traceback.format_exc())
         try:

@@ -218,3 +218,38 @@ def test_a_worker_pool_dies_with_its_parent_killed_by_sigkill(tmp_path: Path) ->
     os.kill(check.pid, signal.SIGKILL)
     check.finish()
     assert eventually(lambda: not any(alive(w) for w in workers), 10.0)
+
+
+def _raises_system_error() -> None:
+    raise SystemError("error return without exception set")  # what clingo's binding gave
+
+
+def test_a_system_error_under_a_memory_limit_is_a_memout() -> None:
+    """Under `--memory-limit 1` clingo's binding once failed without an exception object
+    (CPython's SystemError) and the plan ended in a traceback (the fuzzer, on a loaded
+    machine); under a limit that is memory running out, without one a defect."""
+    from macrogen.processes import ChildError, run_in_child
+
+    outcome = run_in_child(_raises_system_error, timeout=30, memory_mb=4096)
+    assert outcome.kind == "memout" and "SystemError" in (outcome.detail or "")
+    with pytest.raises(ChildError, match="SystemError"):
+        run_in_child(_raises_system_error, timeout=30)
+
+
+def test_a_defect_in_a_child_is_one_line_with_its_own_status(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from macrogen.cli import INTERNAL_ERROR, main
+    from macrogen.commands import plan as plan_command
+    from macrogen.processes import ChildError
+
+    def crash(*args: object, **kwargs: object) -> None:
+        raise ChildError("the child process failed:\nTraceback ...\nKeyError: 'x'\n")
+
+    monkeypatch.setattr(plan_command, "plan_bounded", crash)
+    enc = str(Path(__file__).resolve().parents[1] / "encodings" / "base" / "saes.lp")
+    inst = str(Path(__file__).resolve().parent / "data" / "check" / "three_links.lp")
+    assert main(["plan", enc, inst]) == INTERNAL_ERROR
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("macrogen plan: internal error")
+    assert err[0].endswith("KeyError: 'x'") and "Traceback" not in err[0]
