@@ -2,7 +2,8 @@
 # The benchmarks of docs/benchmarks.md, as commands. Usage: benchmarks/run.sh SECTION...
 # Sections: planner (issue 2), macros (issue 4), study (issue 6), all. About 3 hours for all;
 # scale (issue 16, not in all): the default configuration against the plain procedure on a small
-# subset, about 15 minutes (SCALE=full: the default one on the whole layout, hours). Results go to
+# subset, about 15 minutes (SCALE=full: the default one on the whole layout, hours; SCALE=sample:
+# first the first object of each class from 8 links on, into the same store). Results go to
 # benchmarks/results/SECTION.sqlite (an interrupted run resumes); reports to
 # benchmarks/results/SECTION-*.md and cactus plots next to them.
 # satisficing (issue 16, not in all): `macrogen plan --satisficing` at 10 s on one object per class
@@ -90,11 +91,24 @@ scale() {
   # `macrogen plan` with no flags (the domain's lower bound as start, the shipped model's
   # knowledge files added) against the study's plain procedure (restart from horizon 0)
   local db=$OUT/scale.sqlite
-  if [ "${SCALE:-subset}" = full ]; then
+  if [ "${SCALE:-subset}" = full ] || [ "${SCALE:-subset}" = sample ]; then
     # the goal's layout: 4-15 links at 4, 6, 8 and 12 angles, 5 objects per class, 300 s
     db=$OUT/scale-full.sqlite
     "$M" generate --model extended --links 4,5,6,7,8,9,10,11,12,13,14,15 --angles 4,6,8,12 --per-class 5 --seed 2029 --out $INST/scale-full-ext
-    TIMEOUT=300 bench $db incremental "" "SAES-default=$B/saes.lp" $INST/scale-full-ext
+    if [ "$SCALE" = sample ]; then
+      # first object of every class from 8 links on, into the same store (a run is keyed
+      # by the instance's name and content, so SCALE=full later runs only the others)
+      for d in $INST/scale-full-ext/*/; do
+        c=$(basename "$d")
+        if [ "${c%_*}" -ge 8 ]; then
+          mkdir -p "$INST/scale-full-sample/$c"
+          ln -sf "../../scale-full-ext/$c/instance_01.lp" "$INST/scale-full-sample/$c/instance_01.lp"
+        fi
+      done
+      TIMEOUT=300 bench $db incremental "" "SAES-default=$B/saes.lp" $INST/scale-full-sample
+    else
+      TIMEOUT=300 bench $db incremental "" "SAES-default=$B/saes.lp" $INST/scale-full-ext
+    fi
     "$M" report --db $db --format markdown --output $OUT/scale-full-report.md --plot $OUT/scale-full-cactus.png --log-y
     return
   fi
