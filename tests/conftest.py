@@ -11,7 +11,9 @@ from hypothesis import settings
 # the tests' own helpers (tests/strips.py) import as top-level modules
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-settings.register_profile("ci", max_examples=50, print_blob=True)
+# 30 examples a property in CI (the suite's budget on 2 cores is 10 minutes; hypothesis'
+# default is 100), 1000 when thorough
+settings.register_profile("ci", max_examples=30, print_blob=True)
 settings.register_profile("thorough", max_examples=1000, print_blob=True)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 

@@ -316,7 +316,7 @@ def test_macro_schema_equals_its_steps_on_random_states(data: st.DataObject) -> 
 
 @settings(
     deadline=None,
-    # a third of the profile's examples (ci: 16, thorough: 333): each one runs clingo on
+    # a third of the profile's examples (ci: 10, thorough: 333): each one runs clingo on
     # three emitted encodings, and the suite's budget on 2 cores is 10 minutes
     max_examples=max(10, settings().max_examples // 3),
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],

@@ -317,7 +317,9 @@ def test_the_published_macros_compose_over_the_studys_saes_and_plan(tmp_path: Pa
     text = compile_macros(enc, str(ROOT / "encodings" / "macros" / "paper.macros")).text()
     out = tmp_path / "maes.lp"
     out.write_text(text)
-    result = plan(str(out), inst, timeout=240)
+    # from horizon 6 (the macro plan has 7 steps): the study's SAES is one-shot only, so
+    # each horizon below is solved afresh, and what is tested is that the macros fire
+    result = plan(str(out), inst, timeout=240, start_horizon=6)
     assert result.solved and any(s.expands_to for s in result.steps)
     assert result.stats["expansion_replayed"] is True
     report = check(enc, str(out), [inst], depth=1, plan_level=False)

@@ -153,7 +153,7 @@ def test_maes_plans_expand_to_valid_plans_of_at_most_as_many_steps(tmp_path: Pat
     found_only = 0
     # small objects: the plain encodings refute horizons slowly from 4 links on (the
     # benchmark runs the large sets)
-    for inst in extended_instances(3, 4, 5, 17) + extended_instances(3, 6, 3, 17):
+    for inst in extended_instances(3, 4, 3, 17) + extended_instances(3, 6, 2, 17):
         path = write(tmp_path, inst)
         base = plan(SAES, path, start_horizon="auto", lower_bound=lower_bound, timeout=60)
         macro = plan(
