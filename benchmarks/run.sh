@@ -3,7 +3,9 @@
 # Sections: planner (issue 2), macros (issue 4), study (issue 6), all. About 3 hours for all;
 # scale (issue 16, not in all): the default configuration against the plain procedure on a small
 # subset, about 15 minutes (SCALE=full: the default one on the whole layout, hours; SCALE=sample:
-# first the first object of each class from 8 links on, into the same store). Results go to
+# first the first object of each class from 8 links on, into the same store; SCALE=configs: the
+# subset of the goal, two objects per class from 8 links on at 120 s, for each configuration:
+# SAES best, in stages, MAES, satisficing, plain). Results go to
 # benchmarks/results/SECTION.sqlite (an interrupted run resumes); reports to
 # benchmarks/results/SECTION-*.md and cactus plots next to them.
 # satisficing (issue 16, not in all): `macrogen plan --satisficing` at 10 s on one object per class
@@ -110,6 +112,33 @@ scale() {
       TIMEOUT=300 bench $db incremental "" "SAES-default=$B/saes.lp" $INST/scale-full-ext
     fi
     "$M" report --db $db --format markdown --output $OUT/scale-full-report.md --plot $OUT/scale-full-cactus.png --log-y
+    return
+  fi
+  if [ "${SCALE:-subset}" = configs ]; then
+    # the goal's subset: two objects per class of the full layout from 8 links on (LINKS
+    # narrows it, e.g. LINKS="8 9"), 120 s, each configuration in turn over all of them
+    db=$OUT/scale-configs.sqlite
+    "$M" generate --model extended --links 4,5,6,7,8,9,10,11,12,13,14,15 --angles 4,6,8,12 --per-class 5 --seed 2029 --out $INST/scale-full-ext
+    local sub=$INST/scale-configs
+    rm -rf "$sub"
+    for l in ${LINKS:-8 9 10 11 12 13 14 15}; do
+      for a in 4 6 8 12; do
+        mkdir -p "$sub/${l}_$a"
+        for k in 01 02; do
+          ln -sf "../../scale-full-ext/${l}_$a/instance_$k.lp" "$sub/${l}_$a/instance_$k.lp"
+        done
+      done
+    done
+    local bound="--start-horizon auto --const setup=1"
+    TIMEOUT=120 bench $db incremental "" "SAES-best=$B/saes.lp" $sub
+    # the same model written to ground less (saes_compact.lp), with the same knowledge files
+    TIMEOUT=120 bench $db incremental "" "SAES-compact=$B/saes_compact.lp" $sub
+    TIMEOUT=120 bench $db incremental "--stages 2" "SAES-stages-2=$B/saes.lp" $sub
+    TIMEOUT=120 bench $db incremental "$bound" "MAES-only-best=$G/maes_only.lp+$B/saes_bound.lp" $sub
+    TIMEOUT=120 bench $db incremental "--satisficing" "SAES-satisficing=$B/saes.lp" $sub
+    TIMEOUT=120 bench $db incremental "$bound" "MAES-best=$G/maes_symmetry.lp+$B/saes_bound.lp" $sub
+    TIMEOUT=120 bench $db restart "--plain" "SAES-plain=$B/saes.lp" $sub
+    "$M" report --db $db --format markdown --output $OUT/scale-configs-report.md --plot $OUT/scale-configs-cactus.png --log-y
     return
   fi
   "$M" generate --model extended --links 4,5,6,7,8,9,10 --angles 4,6 --per-class 1 --seed 2029 --out $INST/scale-ext

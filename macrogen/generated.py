@@ -41,6 +41,7 @@ OUT = "encodings/generated"
 # the planner finds them when installed (macrogen.plan.knowledge).
 KNOWLEDGE = (
     "saes.lp",
+    "saes_compact.lp",
     "saes_symmetry.lp",
     "saes_bound.lp",
     "saes_heuristic.lp",

@@ -1,7 +1,8 @@
 """The planner's knowledge files for the shipped models, chosen by the encoding's content.
 
 In: the encoding files of a plan. Out: a :class:`Knowledge` (the files to load beside them,
-and why, or why none). The shipped models (``encodings/base/saes.lp`` and ``standard.lp``) come
+and why, or why none). The shipped models (``encodings/base/saes.lp``, its compact form ``saes_compact.lp``
+and ``standard.lp``) come
 with knowledge files that keep every optimal plan length and cut the search: symmetry breaking
 (``saes_symmetry.lp``) and a bound on the steps left (``saes_bound.lp``,
 ``standard_bound.lp``), see docs/domain.md, "Planner knowledge".
@@ -33,11 +34,17 @@ DATA = Path(__file__).resolve().parent.parent / "data" / "knowledge"
 
 MODELS: dict[str, tuple[str, ...]] = {
     "saes.lp": ("saes_symmetry.lp", "saes_bound.lp"),
+    # the same model written to ground less: its knowledge files are saes.lp's (they read the
+    # actions and fluents, which are the same)
+    "saes_compact.lp": ("saes_symmetry.lp", "saes_bound.lp"),
     "standard.lp": ("standard_bound.lp",),
 }
 """Each shipped model (a file of :data:`DATA`) and its knowledge files, in loading order."""
 
-GUIDANCE: dict[str, str] = {"saes.lp": "saes_heuristic.lp"}
+GUIDANCE: dict[str, str] = {
+    "saes.lp": "saes_heuristic.lp",
+    "saes_compact.lp": "saes_heuristic.lp",
+}
 """Each shipped model's search guidance for the satisficing mode: one-shot ``#heuristic``
 directives, loaded with ``--heuristic=Domain``. They order clingo's decisions and keep every
 answer set."""
