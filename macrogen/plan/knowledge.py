@@ -1,9 +1,9 @@
 """The planner's knowledge files for the shipped models, chosen by the encoding's content.
 
 In: the encoding files of a plan. Out: a :class:`Knowledge` (the files to load beside them,
-and why, or why none). The shipped models (``encodings/base/saes.lp``, its compact form ``saes_compact.lp``
-and ``standard.lp``) come
-with knowledge files that keep every optimal plan length and cut the search: symmetry breaking
+and why, or why none). The shipped models (``encodings/base/saes.lp``, its compact form
+``saes_compact.lp`` and ``standard.lp``) come with knowledge files that keep every optimal
+plan length and cut the search: symmetry breaking
 (``saes_symmetry.lp``) and a bound on the steps left (``saes_bound.lp``,
 ``standard_bound.lp``), see docs/domain.md, "Planner knowledge".
 
