@@ -58,6 +58,7 @@ def test_the_default_is_optimal_with_the_saes_knowledge(
         assert code == 0 and data["optimal"]
         assert data["length"] == A.extended_optimum(inst)
         assert stats["knowledge"]["added"] == ["saes_symmetry.lp", "saes_bound.lp"]
+        assert stats["knowledge"]["solved_as"] == "saes_compact.lp"
         assert stats["start_horizon"] == A.extended_lower_bound(inst) == data["lower_bound"]
         assert A.validate_plan(inst, data["plan"]).ok
 
@@ -162,3 +163,48 @@ def test_a_maximum_below_the_lower_bound_means_no_plan(
     assert code == 1 and data["status"] == "no_plan" and data["stats"]["horizons"] == 0
     code, data = plan_json([SAES, path, "--max-horizon", str(A.extended_optimum(inst))], capsys)
     assert code == 0 and data["length"] == A.extended_optimum(inst)
+
+
+def test_a_plan_of_the_compact_form_is_replayed_on_the_encoding_as_given(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # the default solves saes.lp as saes_compact.lp; the replay must be on the user's file
+    import macrogen.plan as planner
+
+    replayed_on: list[list[str]] = []
+    real = planner.replay
+
+    def spy(program, *args, **kwargs):  # type: ignore[no-untyped-def]
+        replayed_on.append(program.encoding_files)
+        return real(program, *args, **kwargs)
+
+    monkeypatch.setattr(planner, "replay", spy)
+    copy = tmp_path / "mine.lp"
+    copy.write_text(Path(SAES).read_text())
+    ((_, inst),) = A.generate("extended", [4], [6], 1, 5)
+    start = A.extended_lower_bound(inst)
+    found = planner.plan(copy, write(tmp_path, inst, "i.lp"), knowledge=True, start_horizon=start)
+    assert found.solved and found.length == A.extended_optimum(inst)
+    assert found.stats["knowledge"]["solved_as"] == "saes_compact.lp"
+    assert [Path(f).name for f in replayed_on[0]] == ["mine.lp", *MODELS["saes.lp"]]
+
+
+def test_a_form_that_is_not_the_model_is_caught_by_the_replay(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # a "compact form" whose rotations need no grasp: its plans are shorter than the model's
+    # and not the model's; the replay on the encoding as given refuses them (exit 5)
+    from macrogen.plan import knowledge
+
+    wrong = tmp_path / "wrong.lp"
+    text = (BASE / "saes_compact.lp").read_text()
+    wrong.write_text(
+        text.replace("grasped(G1,L1,T), grasped(G2,L2,T), hasAngle(L1,A2,T)", "hasAngle(L1,A2,T)")
+    )
+    assert wrong.read_text() != text
+    monkeypatch.setitem(knowledge.FORMULATIONS, "saes.lp", str(wrong))
+    ((_, inst),) = A.generate("extended", [4], [6], 1, 5)
+    capsys.readouterr()
+    code = main(["plan", SAES, write(tmp_path, inst, "i.lp"), "--start-horizon", "0"])
+    out = capsys.readouterr()
+    assert code == 5 and "does not replay" in out.err

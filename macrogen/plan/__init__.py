@@ -95,8 +95,13 @@ def plan(
     _check_arguments(mode, threads, timeout)
     deadline = Deadline(timeout)
     known = _known(encoding, constants, knowledge, program)
+    as_given: list[str | Path] | None = None  # what the plan is replayed on, if not prog
     if known is not None and known.files:
-        encoding = [*_files(encoding), *known.files]
+        if known.formulation is not None and program is None:
+            as_given = [*_files(encoding), *known.files]
+            encoding = [known.formulation, *known.files]
+        else:
+            encoding = [*_files(encoding), *known.files]
     prog = program or load_program(encoding, instance, dialects)
     lower = _lower_bound(prog, lower_bound)  # reported whatever the start: how far off
     start, bound = _horizons(prog, start_horizon, max_horizon, lower)
@@ -124,7 +129,10 @@ def plan(
         return Plan(status, False, None, (), _finish(stats, deadline), lower, None)
     optimal_ = not satisficing and (start == 0 or start_horizon == "auto")
     how = (satisficing, optimal_, lower, replay_macros and replay_plan)
-    return _solved(prog, found, options, stats, deadline, how, replay_plan)
+    given = None
+    if as_given is not None and replay_plan:
+        given = load_program(as_given, prog.instance_files, dialects)
+    return _solved(prog, found, options, stats, deadline, how, replay_plan, given)
 
 
 def _solved(
@@ -135,8 +143,10 @@ def _solved(
     deadline: Deadline,
     how: tuple[bool, bool, int | None, bool],
     replay_plan: bool = True,
+    given: Program | None = None,
 ) -> Plan:
-    """The plan found, replayed on the encoding (unless the caller replays it itself);
+    """The plan found, replayed on the encoding (unless the caller replays it itself): on
+    ``given`` when the program solved was another form of it (:data:`.knowledge.FORMULATIONS`);
     ``how`` is (satisficing, optimal if not satisficing, the lower bound, whether to replay
     the macros' expansion)."""
     satisficing, optimal_, lower, replay_macros = how
@@ -146,7 +156,7 @@ def _solved(
     values = [o for i, o in enumerate(options) if i and options[i - 1] == "-c"]
     set_constants = [x for c in values for x in ("-c", c)]
     if replay_plan:
-        replay(prog, _atoms_of(prog, found, h), h, set_constants)
+        replay(given or prog, _atoms_of(prog, found, h), h, set_constants)
     stats["replayed"] = replay_plan
     stats["expansion_replayed"] = (
         replay_macros and bool(prog.macros) and replay_expansion(prog, steps, set_constants)

@@ -27,7 +27,7 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-__all__ = ["DATA", "GUIDANCE", "MODELS", "Knowledge", "normal_form", "select"]
+__all__ = ["DATA", "FORMULATIONS", "GUIDANCE", "MODELS", "Knowledge", "normal_form", "select"]
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "knowledge"
 """Where the shipped models and their knowledge files are, as package data."""
@@ -50,6 +50,13 @@ directives, loaded with ``--heuristic=Domain``. They order clingo's decisions an
 answer set."""
 
 
+FORMULATIONS: dict[str, str] = {"saes.lp": "saes_compact.lp"}
+"""Each shipped model that the planner solves in another form of the same model, one that
+grounds less (same actions, fluents and transitions: tests/test_compact.py). Every plan found
+on it is replayed on the encoding as given, with the same knowledge files, before it is
+reported."""
+
+
 @dataclass(frozen=True)
 class Knowledge:
     """The knowledge files chosen for an encoding: ``files`` (absolute paths; empty when none
@@ -60,9 +67,13 @@ class Knowledge:
     reason: str
     names: tuple[str, ...] = field(default=())
     guidance: str | None = None  # the model's satisficing guidance file (absolute), if any
+    formulation: str | None = None  # the form of the model that is solved (absolute), if any
 
     def to_json(self) -> dict[str, Any]:
-        return {"model": self.model, "added": list(self.names), "reason": self.reason}
+        out = {"model": self.model, "added": list(self.names), "reason": self.reason}
+        if self.formulation is not None:
+            out["solved_as"] = Path(self.formulation).name
+        return out
 
 
 def normal_form(files: Sequence[str | Path]) -> tuple[str, ...]:
@@ -110,11 +121,19 @@ def select(encoding: Sequence[str | Path], constants: Collection[str] = ()) -> K
             f"{', '.join(clash)}, a constant of its knowledge files",
         )
     guidance = GUIDANCE.get(model)
+    formulation = FORMULATIONS.get(model)
+    solved_as = (
+        f"; solved as {formulation} (the same model, less grounding), each plan replayed on "
+        "the encoding as given"
+        if formulation
+        else ""
+    )
     return Knowledge(
         tuple(str(p) for p in paths),
         model,
         f"the encoding is the shipped model {model}, recognised by its content; its knowledge "
-        "files keep every optimal plan length",
+        f"files keep every optimal plan length{solved_as}",
         names,
         str(DATA / guidance) if guidance else None,
+        str(DATA / formulation) if formulation else None,
     )
