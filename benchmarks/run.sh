@@ -92,6 +92,8 @@ study() {
 scale() {
   # `macrogen plan` with no flags (the domain's lower bound as start, the shipped model's
   # knowledge files added) against the study's plain procedure (restart from horizon 0)
+  # SAES-default-compact: the default since saes.lp is solved as saes_compact.lp; the stores'
+  # SAES-default rows were made by the default before it (saes.lp solved as written)
   local db=$OUT/scale.sqlite
   if [ "${SCALE:-subset}" = full ] || [ "${SCALE:-subset}" = sample ]; then
     # the goal's layout: 4-15 links at 4, 6, 8 and 12 angles, 5 objects per class, 300 s
@@ -107,9 +109,9 @@ scale() {
           ln -sf "../../scale-full-ext/$c/instance_01.lp" "$INST/scale-full-sample/$c/instance_01.lp"
         fi
       done
-      TIMEOUT=300 bench $db incremental "" "SAES-default=$B/saes.lp" $INST/scale-full-sample
+      TIMEOUT=300 bench $db incremental "" "SAES-default-compact=$B/saes.lp" $INST/scale-full-sample
     else
-      TIMEOUT=300 bench $db incremental "" "SAES-default=$B/saes.lp" $INST/scale-full-ext
+      TIMEOUT=300 bench $db incremental "" "SAES-default-compact=$B/saes.lp" $INST/scale-full-ext
     fi
     "$M" report --db $db --format markdown --output $OUT/scale-full-report.md --plot $OUT/scale-full-cactus.png --log-y
     return
@@ -143,7 +145,7 @@ scale() {
   fi
   "$M" generate --model extended --links 4,5,6,7,8,9,10 --angles 4,6 --per-class 1 --seed 2029 --out $INST/scale-ext
   "$M" generate --model simple --links 8,10 --angles 4,6 --per-class 1 --seed 2029 --out $INST/scale-std
-  bench $db incremental "" "SAES-default=$B/saes.lp" $INST/scale-ext
+  bench $db incremental "" "SAES-default-compact=$B/saes.lp" $INST/scale-ext
   bench $db restart "--plain" "SAES-plain=$B/saes.lp" $INST/scale-ext
   bench $db incremental "" "Standard-default=$B/standard.lp" $INST/scale-std
   bench $db restart "--plain" "Standard-plain=$B/standard.lp" $INST/scale-std
