@@ -31,6 +31,42 @@ bench() {  # bench DB MODE "PLAN ARGS" ENCODINGS INSTANCES
     --timeout "$TIMEOUT" --memory-limit "$MEM" --jobs "$JOBS" --no-progress
 }
 
+lengths() {  # lengths DB OUT: every stored plan against the domain's exact optimum and lower bound
+  .venv/bin/python - "$1" > "$2" <<'PY'
+import json, os, sys
+from macrogen.bench.store import Store
+from macrogen.domains import find_plugin
+
+def here(path):
+    """The instance in this checkout (a store made in another worktree keeps its paths)."""
+    i = path.find("benchmarks/instances/")
+    return path if os.path.exists(path) or i < 0 else path[i:]
+
+def simple(r):
+    """The plan's length in simple actions (a macro step counts the actions it expands to)."""
+    if r.plan is None:
+        return r.length
+    return sum(len(s["expands_to"]) if s.get("expands_to") else 1 for s in json.loads(r.plan))
+
+print("| configuration | class | status | time (s) | steps | simple actions | lower bound | optimum | gap to bound | over optimum | called optimal |")
+print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|")
+with Store.create_or_open(sys.argv[1]) as store:
+    rows = sorted(store.records(), key=lambda r: (r.encoding, r.links or 0, r.angles or 0))
+    for r in rows:
+        path = here(r.instance_path)
+        plugin = find_plugin(path)
+        opt, lb = plugin.optimum(path), plugin.lower_bound(path, 1, None)
+        if r.length is not None:  # a plan, even one that came past the time limit
+            actions = simple(r)
+            gap, over = f"{100 * (actions - lb) / lb:.1f}%", f"{100 * (actions - opt) / opt:.1f}%"
+            assert actions >= opt, "a plan shorter than the exact optimum"
+            length = r.length
+        else:
+            gap = over = length = actions = "-"
+        print(f"| {r.encoding} | {r.family} | {r.status} | {r.wall_s:.1f} | {length} | {actions} | {lb} | {opt} | {gap} | {over} | {r.optimal} |")
+PY
+}
+
 planner() {
   local db=$OUT/planner.sqlite
   "$M" generate --model extended --links 4,5,6,8 --angles 4 --per-class 10 --seed 2026 --out $INST/planner-ext
@@ -141,6 +177,7 @@ scale() {
     TIMEOUT=120 bench $db incremental "$bound" "MAES-best=$G/maes_symmetry.lp+$B/saes_bound.lp" $sub
     TIMEOUT=120 bench $db restart "--plain" "SAES-plain=$B/saes.lp" $sub
     "$M" report --db $db --format markdown --output $OUT/scale-configs-report.md --plot $OUT/scale-configs-cactus.png --log-y
+    lengths $db $OUT/scale-configs-lengths.md
     return
   fi
   "$M" generate --model extended --links 4,5,6,7,8,9,10 --angles 4,6 --per-class 1 --seed 2029 --out $INST/scale-ext
@@ -170,33 +207,7 @@ satisficing() {
   # (SAES-stages-2, before that change, is kept in the stores made then)
   TIMEOUT=$t bench $db incremental "--stages 2" "SAES-stages-2b=$B/saes.lp" $INST/satisficing-ext
   "$M" report --db $db --format markdown --output $OUT/satisficing-${t}s-report.md
-  # every stored plan against the domain's exact optimum and its lower bound
-  .venv/bin/python - "$db" > $OUT/satisficing-${t}s-lengths.md <<'PY'
-import os, sys
-from macrogen.bench.store import Store
-from macrogen.domains import find_plugin
-
-def here(path):
-    """The instance in this checkout (a store made in another worktree keeps its paths)."""
-    i = path.find("benchmarks/instances/")
-    return path if os.path.exists(path) or i < 0 else path[i:]
-
-print("| configuration | class | status | time (s) | length | lower bound | optimum | gap to bound | over optimum | called optimal |")
-print("|---|---|---|---:|---:|---:|---:|---:|---:|---|")
-with Store.create_or_open(sys.argv[1]) as store:
-    rows = sorted(store.records(), key=lambda r: (r.encoding, r.links or 0, r.angles or 0))
-    for r in rows:
-        path = here(r.instance_path)
-        plugin = find_plugin(path)
-        opt, lb = plugin.optimum(path), plugin.lower_bound(path, 1, None)
-        if r.length is not None:  # a plan, even one that came past the time limit
-            gap, over = f"{100 * (r.length - lb) / lb:.1f}%", f"{100 * (r.length - opt) / opt:.1f}%"
-            assert r.length >= opt, "a plan shorter than the exact optimum"
-            length = r.length
-        else:
-            gap = over = length = "-"
-        print(f"| {r.encoding} | {r.family} | {r.status} | {r.wall_s:.1f} | {length} | {lb} | {opt} | {gap} | {over} | {r.optimal} |")
-PY
+  lengths $db $OUT/satisficing-${t}s-lengths.md
   cat $OUT/satisficing-${t}s-lengths.md
 }
 
