@@ -95,13 +95,7 @@ def plan(
     _check_arguments(mode, threads, timeout)
     deadline = Deadline(timeout)
     known = _known(encoding, constants, knowledge, program)
-    as_given: list[str | Path] | None = None  # what the plan is replayed on, if not prog
-    if known is not None and known.files:
-        if known.formulation is not None and program is None:
-            as_given = [*_files(encoding), *known.files]
-            encoding = [known.formulation, *known.files]
-        else:
-            encoding = [*_files(encoding), *known.files]
+    encoding, as_given = _with_knowledge(encoding, known, program)
     prog = program or load_program(encoding, instance, dialects)
     lower = _lower_bound(prog, lower_bound)  # reported whatever the start: how far off
     start, bound = _horizons(prog, start_horizon, max_horizon, lower)
@@ -129,9 +123,7 @@ def plan(
         return Plan(status, False, None, (), _finish(stats, deadline), lower, None)
     optimal_ = not satisficing and (start == 0 or start_horizon == "auto")
     how = (satisficing, optimal_, lower, replay_macros and replay_plan)
-    given = None
-    if as_given is not None and replay_plan:
-        given = load_program(as_given, prog.instance_files, dialects)
+    given = _as_given(as_given, prog, dialects) if replay_plan else None
     return _solved(prog, found, options, stats, deadline, how, replay_plan, given)
 
 
@@ -221,6 +213,27 @@ def _stats(
         assert known is not None and known.guidance is not None
         stats["knowledge"]["guidance"] = Path(known.guidance).name
     return stats
+
+
+def _with_knowledge(
+    encoding: str | Path | Sequence[str | Path], known: Knowledge | None, program: Program | None
+) -> tuple[str | Path | Sequence[str | Path], list[str | Path] | None]:
+    """The files to solve, and the files to replay the plan on when they are not those:
+    the encoding as given with its knowledge files, solved as the model's other form when it
+    has one (:data:`.knowledge.FORMULATIONS`)."""
+    if known is None or not known.files:
+        return encoding, None
+    given = [*_files(encoding), *known.files]
+    if known.formulation is not None and program is None:
+        return [known.formulation, *known.files], given
+    return given, None
+
+
+def _as_given(
+    files: list[str | Path] | None, solved: Program, dialects: Sequence[str] | None
+) -> Program | None:
+    """The program as given, to replay on, when another form of it was solved."""
+    return None if files is None else load_program(files, solved.instance_files, dialects)
 
 
 def _files(paths: str | Path | Sequence[str | Path]) -> list[str | Path]:
