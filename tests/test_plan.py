@@ -426,3 +426,71 @@ def test_a_constant_for_the_horizon_is_refused(tmp_path: Path) -> None:
     (inst,) = extended_instances(3, 4, 1, 4)
     with pytest.raises(InputError):
         plan(SAES, write(tmp_path, inst), constants={"timemax": "3"})
+
+
+def test_an_instance_whose_intervals_would_fill_memory_is_refused_before_grounding(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Any domain's instance: `more(1..big, 1..10)` with a large constant is counted from the
+    interval bounds (with the values of --const) and refused at its statement, before clingo
+    grounds it; the same file with the constant set small plans."""
+    text = (CORPUS / "blocks_instance.lp").read_text()
+    inst = tmp_path / "wide.lp"
+    inst.write_text(text + "\n#const big = 3000000.\n  more(1..big, 1..10).\n")
+    line = len(text.splitlines()) + 3
+    code, out, err = run_cli(["plan", str(CORPUS / "blocks_strongneg.lp"), str(inst)], capsys)
+    assert code == 2 and out == "" and len(err.splitlines()) == 1
+    assert err.startswith(f"{inst}:{line}:3: the intervals of this file make 30,000,0")
+    assert "(the interval 1..big alone has 3,000,000 elements)" in err
+    found = plan(str(CORPUS / "blocks_strongneg.lp"), str(inst), constants={"big": "3"})
+    assert found.status.value == "solved"
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    st.lists(
+        st.lists(st.tuples(st.integers(-3, 6), st.integers(-3, 6)), min_size=1, max_size=3),
+        min_size=1,
+        max_size=4,
+    )
+)
+def test_the_count_of_intervals_is_the_atoms_clingo_grounds(
+    facts: list[list[tuple[int, int]]],
+) -> None:
+    """Oracle: clingo's own grounding of the facts (each fact a distinct predicate, so no atom
+    is counted twice)."""
+    import clingo
+    import clingo.ast
+
+    from macrogen.asp.intervals import count_intervals
+
+    text = "".join(
+        f"p{k}({','.join(f'{lo}..{hi}' for lo, hi in fact)})." for k, fact in enumerate(facts)
+    )
+    statements: list[clingo.ast.AST] = []
+    clingo.ast.parse_string(text, statements.append)
+    count = count_intervals(statements, [])
+    ctl = clingo.Control(["--warn=none"])
+    ctl.add("base", [], text)
+    ctl.ground([("base", [])])
+    assert count is not None and count.atoms == len(ctl.symbolic_atoms)
+
+
+@pytest.mark.parametrize("command", ["check", "suggest"])
+def test_check_and_suggest_refuse_intervals_that_would_fill_memory(
+    command: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The commands that ground instances themselves refuse the same file at the same place,
+    before their own reading would have let clingo ground it."""
+    text = (CORPUS / "blocks_instance.lp").read_text()
+    inst = tmp_path / "wide.lp"
+    inst.write_text(text + "\nextra(1..2000000000).\n")
+    enc = str(CORPUS / "blocks_strongneg.lp")
+    args = {
+        "check": ["check", enc, enc, "--instances", str(inst)],
+        "suggest": ["suggest", enc, "--ground-on", str(inst)],
+    }[command]
+    code, _, err = run_cli(args, capsys)
+    line = len(text.splitlines()) + 2
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert err.startswith(f"{inst}:{line}:1: the intervals of this file make 2,000,000,0")

@@ -194,7 +194,8 @@ def test_an_instance_whose_intervals_would_fill_memory_is_refused_before_groundi
     path.write_text(text)
     status, out, err = run(["plan", SAES, str(path)], capsys)
     assert status == 2 and out == ""
-    assert err.startswith(f"{path}:{line}:1: the intervals of this file make 2,147,483,672 atoms")
+    # 2**31 time steps, 3 links and 2 joints
+    assert err.startswith(f"{path}:{line}:1: the intervals of this file make 2,147,483,653 atoms")
     assert "0..timemax alone has 2,147,483,648 elements" in err and len(err.splitlines()) == 1
     # the same instance with its own horizon reads as before
     small = tmp_path / "small.lp"

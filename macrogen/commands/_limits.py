@@ -4,9 +4,11 @@
   (``p(4294967297).`` is ``p(1)``); refused at its place;
 - a horizon constant beyond :data:`~macrogen.commands._options.MAX_HORIZON`
   (``#const timemax=2147483647.`` in an instance): reading such an instance grounds billions
-  of time steps; refused at the definition.
+  of time steps; refused at the definition;
+- intervals that make more atoms than clingo can ground in memory (``extra(1..2000000000).``,
+  :mod:`macrogen.asp.intervals`), counted from their bounds; refused at the statement.
 
-Both read the files with clingo's own parser, through :func:`macrogen.asp.parse_program`
+All read the files with clingo's own parser, through :func:`macrogen.asp.parse_program`
 (which refuses what clingo would choke on, at its place), or take a program already parsed.
 """
 
@@ -23,7 +25,13 @@ from macrogen.commands._options import CLINGO_MAX, MAX_HORIZON
 from macrogen.errors import EncodingSyntaxError, SourceLocation
 from macrogen.model import Num
 
-__all__ = ["huge_horizon", "refuse_huge_horizon", "refuse_wrapped_integers", "wrapped_integers"]
+__all__ = [
+    "huge_horizon",
+    "refuse_huge_horizon",
+    "refuse_huge_intervals",
+    "refuse_wrapped_integers",
+    "wrapped_integers",
+]
 
 # 2147483648 has ten digits: a file without a run of ten digits has no literal to wrap
 _LONG_DIGITS = re.compile(r"[0-9]{10,}")
@@ -113,3 +121,11 @@ def refuse_huge_horizon(paths: Iterable[str], names: Iterable[str]) -> None:
             continue
     if defining:
         huge_horizon(parse_program(defining), names)
+
+
+def refuse_huge_intervals(paths: Iterable[str], horizon: str) -> None:
+    """Files (read together, a constant of one bounding an interval of another) whose
+    intervals make too many atoms; the horizon constant counts as 0 (the planner sets it)."""
+    from macrogen.asp.intervals import check_files
+
+    check_files(parse_program(list(paths)).raw, [f"{horizon}=0"])

@@ -19,6 +19,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from macrogen.asp.intervals import TooManyAtoms
 from macrogen.check import (
     Counterexample,
     EquivalenceReport,
@@ -29,7 +30,11 @@ from macrogen.check import (
 )
 from macrogen.check.proof import ProofReport, ProofStatus
 from macrogen.check.report import Verdict
-from macrogen.commands._limits import refuse_huge_horizon, refuse_wrapped_integers
+from macrogen.commands._limits import (
+    refuse_huge_horizon,
+    refuse_huge_intervals,
+    refuse_wrapped_integers,
+)
 from macrogen.commands._options import MAX_HORIZON, integer, seconds
 from macrogen.compose import compose_all
 from macrogen.errors import InputError, MacrogenError, SourceLocation, SpecError
@@ -212,10 +217,13 @@ def _refuse_misread(args: argparse.Namespace) -> None:
     refuse_wrapped_integers([args.base, args.macro, *instances])
     try:
         horizon = load_program([args.base], [instances[0]]).tm.horizon
+    except TooManyAtoms:
+        raise
     except MacrogenError:
         horizon = None  # the check reads them itself and says what is wrong
     if horizon is not None:
         refuse_huge_horizon(instances, [horizon])
+        refuse_huge_intervals([args.base, *instances], horizon)
     if args.spec is not None:
         if Path(args.spec).is_dir():
             raise InputError(

@@ -210,7 +210,9 @@ def _refuse_unloadable(files: list[str]) -> None:
 
 def _plan_checked(encoding_files: list[str], instances: list[str], options: dict[str, Any]) -> Plan:
     """In the child: refuse what clingo would misread or ground without end, then plan."""
-    program = load_program(encoding_files, instances, options.get("dialects"))
+    program = load_program(
+        encoding_files, instances, options.get("dialects"), options.get("constants")
+    )
     wrapped_integers(program.parsed)
     _refuse_unloadable([*encoding_files, *instances])
     if program.tm.horizon is not None:

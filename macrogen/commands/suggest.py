@@ -13,7 +13,12 @@ import sys
 from pathlib import Path
 
 from macrogen.asp import parse_program
-from macrogen.commands._limits import refuse_huge_horizon, refuse_wrapped_integers
+from macrogen.asp.intervals import TooManyAtoms
+from macrogen.commands._limits import (
+    refuse_huge_horizon,
+    refuse_huge_intervals,
+    refuse_wrapped_integers,
+)
 from macrogen.commands._options import MAX_HORIZON, integer, seconds
 from macrogen.domains import lower_bound
 from macrogen.errors import InputError, MacrogenError, SourceLocation
@@ -227,10 +232,13 @@ def _refuse_misread_instances(encodings: list[str], files: list[str]) -> None:
     refuse_wrapped_integers(files)
     try:
         horizon = load_program(encodings, files[:1]).tm.horizon
+    except TooManyAtoms:
+        raise
     except MacrogenError:
         return  # solving them says what is wrong
     if horizon is not None:
         refuse_huge_horizon(files, [horizon])
+        refuse_huge_intervals([*encodings, *files], horizon)
 
 
 def _plans(

@@ -96,7 +96,7 @@ def plan(
     deadline = Deadline(timeout)
     known = _known(encoding, constants, knowledge, program)
     encoding, as_given = _with_knowledge(encoding, known, program)
-    prog = program or load_program(encoding, instance, dialects)
+    prog = program or load_program(encoding, instance, dialects, constants)
     lower = _lower_bound(prog, lower_bound)  # reported whatever the start: how far off
     start, bound = _horizons(prog, start_horizon, max_horizon, lower)
     options = _options(prog, threads, configuration, constants)

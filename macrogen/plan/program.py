@@ -3,7 +3,7 @@ form the planner solves (:mod:`macrogen.parse.dialects`)."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -62,7 +62,10 @@ def load_program(
     encoding: str | Path | Sequence[str | Path],
     instances: str | Path | Sequence[str | Path],
     dialects: Sequence[str] | None = None,
+    constants: Mapping[str, str] | None = None,
 ) -> Program:
+    """The program of the files; ``constants`` are the values set from outside (``--const``),
+    which the check of the files' intervals evaluates them with."""
     enc = _paths(encoding)
     inst = _paths(instances)
     for f in inst:
@@ -97,11 +100,22 @@ def load_program(
             SourceLocation(enc[0]),
         )
     _refuse_choice_inertia(parsed, tm.positions, enc)
+    _check_intervals(original, tm.horizon, constants or {})
     actions = {k: tm.positions[k] for k in tm.actions}
     program = Program(encoding_files, inst, parsed, tm, actions, convention, original, macros)
     if convention.pinned and inst:
         _check_pinned(program)
     return program
+
+
+def _check_intervals(original: Parsed, horizon: str, constants: Mapping[str, str]) -> None:
+    """A file whose intervals would make more atoms than clingo can ground in memory is
+    refused before anything grounds it. The horizon is the planner's to set (each horizon
+    bounds it): counted at 0."""
+    from macrogen.asp.intervals import check_files
+
+    values = [f"{k}={v}" for k, v in constants.items() if k != horizon] + [f"{horizon}=0"]
+    check_files(original.raw, values)
 
 
 def _check_pinned(program: Program) -> None:

@@ -153,7 +153,9 @@ def _whole(
     from macrogen.plan.replay import replay_expansion
 
     began = deadline.elapsed()
-    program = load_program(list(encoding), [instance], options.get("dialects"))
+    program = load_program(
+        list(encoding), [instance], options.get("dialects"), options.get("constants")
+    )
     constants = [x for k, v in (options.get("constants") or {}).items() for x in ("-c", f"{k}={v}")]
     if not replay_expansion(program, steps, constants):
         raise PlanError(
