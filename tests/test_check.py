@@ -332,6 +332,11 @@ def test_mutant_sweep_kills_every_mutant_that_is_not_equivalent() -> None:
     proved = {(r.mutant.macro, r.mutant.site) for r in result.results if r.status == "proved"}
     assert proved == EQUIVALENT_MUTANTS
     assert all(not r.by_instances for r in result.results if r.status == "proved")
+    # the symbolic check decides every valid mutant, and says where a killed one differs
+    # (this sweep is also the proof's done-criterion: no mutant PROVED unless equivalent)
+    assert all(r.symbolic in ("proved", "not proved") for r in result.valid)
+    killed = [r for r in result.valid if r.symbolic == "not proved"]
+    assert killed and all(r.by_symbolic.startswith("the macro ") for r in killed)
     assert not [r for r in result.results if r.status in ("survived", "timeout")]
     stillborn = [r for r in result.results if r.status == "stillborn"]
     assert all("unsafe variables" in r.killed_by for r in stillborn)

@@ -20,7 +20,6 @@ from macrogen.check.report import Verdict
 from macrogen.domains.articulated import initial_state, read_instance, successors
 from macrogen.errors import SpecError
 from macrogen.model import Atom, BodyLit, Cmp, Domain, Lit, Var
-from macrogen.mutants import OPERATORS, mutants
 from macrogen.parse import load_domain, read_domain_text
 from macrogen.pipeline import compile_macros
 from macrogen.spec import macro_directives
@@ -83,30 +82,9 @@ def test_sequences_inferred_from_the_macros_names_are_proved(saes: Domain) -> No
     assert report.status is ProofStatus.PROVED
 
 
-def test_every_mutant_is_not_proved_or_equivalent(saes: Domain) -> None:
-    """The done-criterion of the checker: no mutant is PROVED unless it is equivalent (the
-    four that change nothing; tests/test_check.py shows that no instance check, with
-    perturbation, tells them apart)."""
-    # the 26 mutants of one macro (every operator, the four equivalent mutants): the whole
-    # 72, 40 s, are the command of docs/checking.md (`check --mutants`), which also proves
-    # them; the suite's budget on 2 cores is 10 minutes
-    proved = []
-    chosen = [m for m in mutants(MAES) if m.macro == "take_changeAngle_release"]
-    assert {m.operator for m in chosen} == set(OPERATORS)
-    for m in chosen:
-        report = _prove_text(saes, m.text, f"mutant_{m.index}.lp")
-        assert report.status is not ProofStatus.UNDECIDED, m.site
-        if report.status is ProofStatus.PROVED:
-            proved.append(m.site)
-        else:
-            texts = [d.text for d in report.differences()]
-            assert texts and all(t.startswith("the macro ") for t in texts), texts
-    assert sorted(proved) == [
-        "drop 'not take_changeAngle_release(L,_,_,_,_,_,_,T)' from the frame of in_hand/2",
-        "drop 'not take_changeAngle_release(_,L,_,_,_,_,_,T)' from the frame of in_hand/2",
-        "drop the effect 'free(G1,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).'",
-        "drop the effect 'free(G2,T+1) :- take_changeAngle_release(L1,L2,J,A1,A2,G1,G2,T).'",
-    ]
+# The done-criterion of the checker (no mutant PROVED unless it is equivalent) is
+# tests/test_check.py::test_mutant_sweep_kills_every_mutant_that_is_not_equivalent: the sweep
+# proves each of the 26 mutants of one macro with this checker and compares with instances.
 
 
 @pytest.mark.parametrize(

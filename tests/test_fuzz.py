@@ -453,7 +453,7 @@ test_fuzz_check = _fuzz("check", 10)
 test_fuzz_suggest = _fuzz("suggest", 12)
 test_fuzz_report = _fuzz("report", 20)
 test_fuzz_generate = _fuzz("generate", 20)
-test_fuzz_demo = _fuzz("demo", 8)
+test_fuzz_demo = _fuzz("demo", 5)  # each runs the whole pipeline: 3 s
 test_fuzz_regenerate = _fuzz("regenerate", 6)
 test_fuzz_bench = _fuzz("bench", 10)
 
