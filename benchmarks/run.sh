@@ -77,8 +77,8 @@ planner() {
   bench $db restart "--plain" "saes-restart=$B/saes.lp" $INST/planner-ext
   bench $db incremental "--plain" "saes-incremental=$B/saes.lp" $INST/planner-ext
   bench $db incremental "--start-horizon auto" "saes-best=$best" $INST/planner-ext
-  bench $db incremental "--satisficing --start-horizon auto --knowledge none" "saes-satisficing=$B/saes.lp" $INST/planner-ext
-  bench $db incremental "--satisficing --start-horizon auto" "saes-satisficing-best=$best" $INST/planner-ext
+  bench $db incremental "--satisficing --no-race --start-horizon auto --knowledge none" "saes-satisficing=$B/saes.lp" $INST/planner-ext
+  bench $db incremental "--satisficing --no-race --start-horizon auto" "saes-satisficing-best=$best" $INST/planner-ext
   # each lever alone (and all together with two threads), on 5 and 6 links at 4 angles
   mkdir -p $INST/planner-levers
   cp -r $INST/planner-ext/5_4 $INST/planner-ext/6_4 $INST/planner-levers/
@@ -173,9 +173,12 @@ scale() {
     TIMEOUT=120 bench $db incremental "" "SAES-compact=$B/saes_compact.lp" $sub
     TIMEOUT=120 bench $db incremental "--stages 2" "SAES-stages-2=$B/saes.lp" $sub
     TIMEOUT=120 bench $db incremental "$bound" "MAES-only-best=$G/maes_only.lp+$B/saes_bound.lp" $sub
-    TIMEOUT=120 bench $db incremental "--satisficing" "SAES-satisficing=$B/saes.lp" $sub
+    # the search alone (--satisficing before it raced the stages: the store's rows of then)
+    TIMEOUT=120 bench $db incremental "--satisficing --no-race" "SAES-satisficing=$B/saes.lp" $sub
     TIMEOUT=120 bench $db incremental "$bound" "MAES-best=$G/maes_symmetry.lp+$B/saes_bound.lp" $sub
     TIMEOUT=120 bench $db restart "--plain" "SAES-plain=$B/saes.lp" $sub
+    # --satisficing: the search raced against the stages, two processes a run: one at a time
+    JOBS=1 TIMEOUT=120 bench $db incremental "--satisficing" "SAES-satisficing-raced=$B/saes.lp" $sub
     "$M" report --db $db --format markdown --output $OUT/scale-configs-report.md --plot $OUT/scale-configs-cactus.png --log-y
     lengths $db $OUT/scale-configs-lengths.md
     return
@@ -194,11 +197,13 @@ satisficing() {
   local t=${TIMEOUT_SAT:-10}
   local db=$OUT/satisficing-${t}s.sqlite
   "$M" generate --model extended --links 6,8,10,12 --angles 4,6,8,12 --per-class 1 --seed 2030 --out $INST/satisficing-ext
-  # the default satisficing mode (saes.lp recognised: knowledge files and search guidance),
+  # the satisficing search alone (saes.lp recognised: knowledge files and search guidance),
   # and the same without the guidance (a --config of one's own leaves it out; auto is clingo's
-  # default), side by side in one run
-  TIMEOUT=$t bench $db incremental "--satisficing" "SAES-satisficing=$B/saes.lp" $INST/satisficing-ext
-  TIMEOUT=$t bench $db incremental "--satisficing --config auto" "SAES-satisficing-unguided=$B/saes.lp" $INST/satisficing-ext
+  # default), side by side in one run; --no-race: the stores' rows from before the race
+  TIMEOUT=$t bench $db incremental "--satisficing --no-race" "SAES-satisficing=$B/saes.lp" $INST/satisficing-ext
+  TIMEOUT=$t bench $db incremental "--satisficing --config auto --no-race" "SAES-satisficing-unguided=$B/saes.lp" $INST/satisficing-ext
+  # the default --satisficing: the search raced against the stages (two processes: one at a time)
+  JOBS=1 TIMEOUT=$t bench $db incremental "--satisficing" "SAES-satisficing-raced=$B/saes.lp" $INST/satisficing-ext
   # two threads: clingo's portfolio, one guided, one with its own heuristic (run it with JOBS=1)
   TIMEOUT=$t bench $db incremental "--satisficing --threads 2" "SAES-satisficing-2-threads=$B/saes.lp" $INST/satisficing-ext
   # planning in stages: the goal two links at a time, each stage optimal (its own knowledge

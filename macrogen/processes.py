@@ -16,6 +16,7 @@
 - :func:`run_in_child` runs one function in a forked child under a deadline and an
   address-space limit, and hands back what it returned or raised: the limits hold even while
   the child is in a long C call (clingo grounding) that no Python-level timer can interrupt.
+  :class:`Children` runs several at once (a race) and hands over each outcome as it comes.
 """
 
 from __future__ import annotations
@@ -31,8 +32,8 @@ import sys
 import threading
 import time
 import traceback
-from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
 from types import FrameType
 from typing import TYPE_CHECKING, Any
 
@@ -45,7 +46,9 @@ if TYPE_CHECKING:  # imported where a pool is made: a plan never needs multiproc
 __all__ = [
     "HARD_STOP_S",
     "ChildOutcome",
+    "Children",
     "Terminated",
+    "answer",
     "at_hard_stop",
     "die_with_parent",
     "exit_status",
@@ -233,7 +236,8 @@ class ChildOutcome:
     under it: ``detail`` says how), ``died`` (killed by a signal or exited without an answer,
     with no memory limit: ``detail``). A :class:`MacrogenError`
     raised in the child is raised again in the parent; any other exception too, as an error
-    that carries the child's traceback.
+    that carries the child's traceback (:class:`Children` hands both over instead, as the
+    kinds ``raised``, ``value`` the exception, and ``crash``, ``value`` the traceback).
     """
 
     kind: str
@@ -312,54 +316,144 @@ def run_in_child(
     group and dies with it. An interrupt of the parent (Ctrl-C, SIGTERM) kills the child and
     is raised again.
     """
+    with Children([(fn, args, kwargs)], timeout=timeout, memory_mb=memory_mb) as children:
+        ended = children.next()
+        assert ended is not None  # without a time of its own, next waits for one to end
+        return answer(ended[1])
+
+
+def answer(outcome: ChildOutcome) -> ChildOutcome:
+    """The outcome of a child, or what it raised, raised again here."""
+    if outcome.kind == "raised":
+        raise outcome.value
+    if outcome.kind == "crash":
+        raise ChildError(f"the child process failed:\n{outcome.value}")
+    return outcome
+
+
+@dataclass
+class _Child:
+    pid: int
+    fd: int
+    chunks: list[bytes] = field(default_factory=list)
+    peak: int | None = None
+
+
+class Children:
+    """Calls ``(fn, args, kwargs)``, each in a child of its own, all running at once under one
+    deadline (``timeout`` seconds from now) and each under ``memory_mb``: :meth:`next` hands
+    over each outcome as it comes (``raised`` and ``crash`` outcomes carry the exception and
+    the traceback, for :func:`answer`). Leaving the ``with`` block, or an interrupt while
+    waiting, kills the children still running."""
+
+    def __init__(
+        self,
+        calls: Sequence[tuple[Callable[..., Any], tuple[Any, ...], dict[str, Any]]],
+        *,
+        timeout: float | None,
+        memory_mb: int | None = None,
+    ) -> None:
+        self.start = time.monotonic()
+        self.deadline = None if timeout is None else self.start + timeout
+        self.memory_mb = memory_mb
+        self.live: dict[int, _Child] = {}
+        self.ended: list[tuple[int, ChildOutcome]] = []
+        try:
+            for k, (fn, args, kwargs) in enumerate(calls):
+                self.live[k] = _fork(
+                    fn, args, kwargs, memory_mb, [c.fd for c in self.live.values()]
+                )
+        except BaseException:
+            self.close()
+            raise
+
+    def __enter__(self) -> Children:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def elapsed(self) -> float:
+        return time.monotonic() - self.start
+
+    def next(self, until: float | None = None) -> tuple[int, ChildOutcome] | None:
+        """The next child to end, as (its index, its outcome); None when none is left or the
+        clock passed ``until`` (a ``time.monotonic()`` value) first. At the deadline every
+        child still running is killed, each a ``deadline`` outcome."""
+        try:
+            while not self.ended and self.live:
+                self._wait(until)
+                if until is not None and time.monotonic() >= until and not self.ended:
+                    return None
+        except BaseException:
+            self.close()
+            raise
+        return self.ended.pop(0) if self.ended else None
+
+    def _wait(self, until: float | None) -> None:
+        for c in self.live.values():
+            sampled = peak_rss_kib(c.pid)
+            if sampled is not None and (c.peak is None or sampled > c.peak):
+                c.peak = sampled
+        ends = [t for t in (self.deadline, until) if t is not None]
+        wait = _TICK if not ends else max(0.0, min(_TICK, min(ends) - time.monotonic()))
+        ready, _, _ = select.select([c.fd for c in self.live.values()], [], [], wait)
+        for k, c in list(self.live.items()):
+            if c.fd not in ready:
+                continue
+            chunk = os.read(c.fd, 1 << 16)
+            if chunk:
+                c.chunks.append(chunk)
+                continue
+            del self.live[k]
+            os.close(c.fd)
+            self.ended.append((k, _ended(c, self.memory_mb, self.elapsed())))
+        if not ready and self.deadline is not None and time.monotonic() >= self.deadline:
+            for k, c in list(self.live.items()):
+                del self.live[k]
+                os.close(c.fd)
+                _kill(c.pid)
+                self.ended.append((k, ChildOutcome("deadline", None, self.elapsed(), c.peak)))
+
+    def close(self) -> None:
+        """Kill the children still running (each waited for, so none is left a zombie)."""
+        for c in self.live.values():
+            os.close(c.fd)
+            _kill(c.pid)
+        self.live.clear()
+
+
+def _fork(
+    fn: Callable[..., Any],
+    args: tuple[Any, ...],
+    kwargs: dict[str, Any],
+    memory_mb: int | None,
+    siblings: list[int],
+) -> _Child:
     read_fd, write_fd = os.pipe()
     parent = os.getpid()
-    start = time.monotonic()
     pid = os.fork()
-    if pid == 0:  # the child
+    if pid == 0:  # the child: its siblings' pipes are not its to hold open
         os.close(read_fd)
+        for fd in siblings:
+            os.close(fd)
         _child_main(write_fd, parent, memory_mb, fn, args, kwargs)
     os.close(write_fd)
-    chunks: list[bytes] = []
-    peak: int | None = None
-    deadline = None if timeout is None else start + timeout
-    ended = False
-    try:
-        while True:
-            sampled = peak_rss_kib(pid)
-            if sampled is not None and (peak is None or sampled > peak):
-                peak = sampled
-            wait = _TICK if deadline is None else max(0.0, min(_TICK, deadline - time.monotonic()))
-            ready, _, _ = select.select([read_fd], [], [], wait)
-            if ready:
-                chunk = os.read(read_fd, 1 << 16)
-                if not chunk:
-                    ended = True
-                    break
-                chunks.append(chunk)
-            elif deadline is not None and time.monotonic() >= deadline:
-                break
-    except BaseException:
-        _kill(pid)
-        raise
-    finally:
-        os.close(read_fd)
-    if not ended:
-        _kill(pid)
-        return ChildOutcome("deadline", None, time.monotonic() - start, peak)
-    _, status = os.waitpid(pid, 0)
-    seconds = time.monotonic() - start
+    return _Child(pid, read_fd)
+
+
+def _ended(child: _Child, memory_mb: int | None, seconds: float) -> ChildOutcome:
+    """The outcome of a child whose pipe is closed: what it sent, or how it died."""
+    _, status = os.waitpid(child.pid, 0)
     code = os.waitstatus_to_exitcode(status)
-    if not chunks or code != 0:
-        return _death(code, memory_mb, seconds, peak)
-    kind, value = pickle.loads(b"".join(chunks))
-    if kind == "raised":
-        raise value
-    if kind == "crash":
-        raise ChildError(f"the child process failed:\n{value}")
+    if not child.chunks or code != 0:
+        return _death(code, memory_mb, seconds, child.peak)
+    kind, value = pickle.loads(b"".join(child.chunks))
+    if kind in ("raised", "crash"):
+        return ChildOutcome(kind, value, seconds, child.peak)
     if kind == "memout":
-        return ChildOutcome("memout", None, seconds, peak, str(value))
-    return ChildOutcome("returned", value, seconds, peak)
+        return ChildOutcome("memout", None, seconds, child.peak, str(value))
+    return ChildOutcome("returned", value, seconds, child.peak)
 
 
 def _death(code: int, memory_mb: int | None, seconds: float, peak: int | None) -> ChildOutcome:

@@ -122,6 +122,12 @@ def _search_options(p: argparse.ArgumentParser) -> None:
         help="return the first plan of a growing horizon schedule, not the shortest",
     )
     p.add_argument(
+        "--no-race",
+        action="store_true",
+        help="with --satisficing: the search alone, not raced against planning in stages "
+        "(the default when a domain plugin knows the instance)",
+    )
+    p.add_argument(
         "--stages",
         type=integer(1, 10_000),
         default=None,
@@ -274,14 +280,30 @@ def plan_bounded(
     ``memory_limit`` MB: the plan (a ``timeout`` plan when killed), or why it ran out of
     memory."""
     deadline = None if timeout is None else timeout + KILL_GRACE_S
-    outcome = run_in_child(
-        _plan_checked,
-        encoding_files,
-        instances,
-        {**options, "timeout": timeout},
-        timeout=deadline,
-        memory_mb=memory_limit,
-    )
+    if options.pop("race", True) and _races(instances, options):
+        from macrogen.commands._race import race
+
+        raced, outcome_ = race(
+            _plan_checked,
+            encoding_files,
+            instances,
+            {**options, "timeout": timeout},
+            deadline,
+            memory_limit,
+        )
+        if raced is not None:
+            return raced
+        assert outcome_ is not None
+        outcome = outcome_
+    else:
+        outcome = run_in_child(
+            _plan_checked,
+            encoding_files,
+            instances,
+            {**options, "timeout": timeout},
+            timeout=deadline,
+            memory_mb=memory_limit,
+        )
     if outcome.kind == "returned":
         result: Plan = outcome.value
         return result
@@ -303,6 +325,20 @@ def plan_bounded(
         why = f"out of memory under {limit} ({outcome.detail})"
         return Memout(why, outcome.seconds, outcome.peak_rss_kib)
     raise ChildError(f"the planning process ended without an answer ({outcome.detail})")
+
+
+def _races(instances: list[str], options: dict[str, Any]) -> bool:
+    """Whether ``--satisficing`` races the search against planning in stages
+    (:mod:`._race`): one instance that a domain can stage, one thread for each of the two
+    (``--threads`` asks for the search's own portfolio instead), no ``--stages`` or
+    ``--no-race``."""
+    return (
+        bool(options.get("satisficing"))
+        and "stages" not in options
+        and options.get("threads", 1) == 1
+        and len(instances) == 1
+        and find_plugin(instances[0]) is not None
+    )
 
 
 def _checked(instances: list[str]) -> list[tuple[str, DomainPlugin]]:
@@ -360,6 +396,7 @@ def run(args: argparse.Namespace) -> int:
         lower_bound=lower_bound if known else None,
         knowledge=knowledge,
         **({} if args.stages is None else {"stages": args.stages}),
+        **({"race": False} if args.no_race else {}),
     )
     if isinstance(result, Memout):
         return print_memout(result, args.json)
@@ -408,6 +445,13 @@ def render(result: Plan) -> str:
             f"{'s' if s['horizons'] != 1 else ''} tried, {s['mode']}"
         )
     head = _knowledge_line(s.get("knowledge") or {})
+    if s.get("race"):
+        r = s["race"]
+        won = f"{r['won']} answered" if r["won"] else "neither found a plan"
+        head += (
+            f"satisficing, the search and the stages raced: {won} "
+            f"(search: {r['search']}; stages: {r['stages']})\n"
+        )
     if s.get("incremental_refused"):
         head += f"restart mode, not incremental: {s['incremental_refused']}\n"
     if result.status == "no_plan":
