@@ -5,7 +5,8 @@
 # subset, about 15 minutes (SCALE=full: the default one on the whole layout, hours; SCALE=sample:
 # first the first object of each class from 8 links on, into the same store; SCALE=configs: the
 # subset of the goal, two objects per class from 8 links on at 120 s, for each configuration:
-# SAES best, in stages, MAES, satisficing, plain). Results go to
+# SAES best, in stages, MAES, satisficing, plain; SCALE=simple: the simple model, 4-20 links at
+# 4, 6, 8, 12 angles, 2 objects a class, 300 s, the default configuration). Results go to
 # benchmarks/results/SECTION.sqlite (an interrupted run resumes); reports to
 # benchmarks/results/SECTION-*.md and cactus plots next to them.
 # satisficing (issue 16, not in all): `macrogen plan --satisficing` at 10 s on one object per class
@@ -150,6 +151,16 @@ scale() {
       TIMEOUT=300 bench $db incremental "" "SAES-default-compact=$B/saes.lp" $INST/scale-full-ext
     fi
     "$M" report --db $db --format markdown --output $OUT/scale-full-report.md --plot $OUT/scale-full-cactus.png --log-y
+    return
+  fi
+  if [ "${SCALE:-subset}" = simple ]; then
+    # the goal's simple model: every class to 20 links at every granularity, the default
+    # configuration (standard.lp recognised: its bound), 2 objects a class, 300 s
+    db=$OUT/scale-simple.sqlite
+    "$M" generate --model simple --links $(seq -s, 4 20) --angles 4,6,8,12 --per-class 2 --seed 2031 --out $INST/scale-simple
+    TIMEOUT=300 bench $db incremental "" "Standard-default=$B/standard.lp" $INST/scale-simple
+    "$M" report --db $db --format markdown --output $OUT/scale-simple-report.md --plot $OUT/scale-simple-cactus.png --log-y
+    lengths $db $OUT/scale-simple-lengths.md
     return
   fi
   if [ "${SCALE:-subset}" = configs ]; then

@@ -32,7 +32,7 @@ from macrogen.processes import ChildOutcome, Children, answer
 __all__ = ["PATIENCE_S", "STAGES", "race"]
 
 PATIENCE_S = 2.0  # the least time the search gets past the stages' plan
-STAGES = 2  # goal entries a stage adds: the measured best of 1-3 (docs/benchmarks.md)
+STAGES = 2  # goal entries a stage adds: with 3, 8_12 did not finish (docs/benchmarks.md)
 _NAMES = ("search", "stages")
 
 
