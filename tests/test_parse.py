@@ -583,6 +583,32 @@ def test_exception_through_an_auxiliary_with_a_static_condition() -> None:
     assert got["a"]["registry"] == ["gone(Y) :- a(X), next(X,Y)."]
 
 
+def test_an_exception_through_nested_auxiliaries_keeps_each_rules_terms_and_conditions() -> None:
+    """Found by a probe with reified fluents: the inner auxiliary ``moved`` was looked up with
+    the frame's ``F`` unbound, and ``on(X,Y)`` and the condition of ``ab``'s rule were lost,
+    so the schema deleted every fluent (``holds(_)``)."""
+    body = "holds(F,T+1) :- holds(F,T), time(T), T < timemax, not ab(F,T).\n"
+    got = read(
+        "{ move(X,Y,T) } :- block(X), loc(Y), time(T), T < timemax.\n"
+        "moved(X,T) :- move(X,_,T).\n"
+        "ab(on(X,Y),T) :- moved(X,T), holds(on(X,Y),T).\n" + body
+    )
+    direct = read(
+        "{ move(X,Y,T) } :- block(X), loc(Y), time(T), T < timemax.\n"
+        "ab(on(X,Y),T) :- move(X,_,T), holds(on(X,Y),T).\n" + body
+    )
+    assert got["move"]["del"] == direct["move"]["del"] == ["holds(on(X,Y_1)) : holds(on(X,Y_1))"]
+    # two levels, a static condition on the way: each rule's own condition is kept
+    got = read(
+        "{ a(X,T) } :- p(X), time(T), T < timemax.\n"
+        "touched(Y,T) :- a(X,T), next(X,Y).\n"
+        "moved(Y,T) :- touched(Y,T), movable(Y).\n"
+        "gone(g(Y),T) :- moved(Y,T).\n"
+        "f(V,T+1) :- f(V,T), time(T), T < timemax, not gone(V,T).\n"
+    )
+    assert got["a"]["del"] == ["f(g(Y)) : next(X,Y), movable(Y)"]
+
+
 def test_strong_negation_looked_up_in_the_state_is_a_quantified_delete() -> None:
     got = read(
         "{ a(X,T) } :- p(X), time(T), T < timemax.\n"

@@ -28,6 +28,7 @@ from macrogen.model import (
     Effect,
     Lit,
     Num,
+    Rule,
     Term,
     Var,
     Via,
@@ -36,8 +37,9 @@ from macrogen.model import (
 from macrogen.parse.binding import bind, condition
 from macrogen.parse.frames import Frame
 from macrogen.parse.reading import Reading, Rul
+from macrogen.parse.unfold import resolve
 from macrogen.timing import ACTION, Key, key
-from macrogen.walk import lit_vars, subst_term
+from macrogen.walk import lit_vars
 
 _MAX_NESTING = 8
 
@@ -130,24 +132,42 @@ def _aux_deletes(
         head = r.rule.head
         if not isinstance(head, Atom) or key(head) != key(pattern) or head.neg:
             continue
-        acts = [a for a in rd.action_lits(r.rule) if key(a.atom) == k]
-        nested = [
+        for rule in _through_auxiliaries(rd, r.rule, where, depth):
+            acts = [a for a in rd.action_lits(rule) if key(a.atom) == k]
+            if acts:
+                resolved = Rul(r.index, rule, r.location, r.timed)
+                out.append(_aux_delete(rd, schema, frame, fvars, pattern, resolved, acts[0].atom))
+    return out
+
+
+def _through_auxiliaries(rd: Reading, rule: Rule, where: Rul, depth: int) -> list[Rule]:
+    """``rule`` with each auxiliary of the step in its body (``moved(X,T)`` of
+    ``ab(on(X,Y),T) :- moved(X,T), holds(on(X,Y),T).``) put in place by each of its own rules
+    (resolution, :func:`macrogen.parse.unfold.resolve`), until the body reads actions: the
+    head's terms and the body's conditions are kept as they are, so the delete is that of
+    ``ab(on(X,Y),T) :- move(X,_,T), holds(on(X,Y),T).``"""
+    lit = next(
+        (
             b
-            for b in r.rule.body
+            for b in rule.body
             if isinstance(b, Lit)
             and b.sign == POS
             and rd.tm.levels.get(key(b.atom)) == ACTION
             and not rd.is_action(b.atom)
-        ]
-        if not acts and not nested:
-            continue
-        if not acts:
-            for n in nested:
-                sub = _unify_into(pattern, head, n.atom)
-                if sub is not None:
-                    out.extend(_aux_deletes(rd, schema, k, frame, fvars, sub, r, depth + 1))
-            continue
-        out.append(_aux_delete(rd, schema, frame, fvars, pattern, r, acts[0].atom))
+        ),
+        None,
+    )
+    if lit is None:
+        return [rule]
+    if depth > _MAX_NESTING:
+        raise ClassificationError("auxiliaries nest too deeply", where.location)
+    out: list[Rule] = []
+    for d in rd.rules:
+        head = d.rule.head
+        if isinstance(head, Atom) and not head.neg and key(head) == key(lit.atom):
+            new = resolve(rule, lit, d.rule)
+            if new is not None:
+                out.extend(_through_auxiliaries(rd, new, where, depth + 1))
     return out
 
 
@@ -183,21 +203,6 @@ def _aux_delete(
     args = tuple(fmap[v] if v is not None and v in fmap else WILD for v in fvars)
     eff = Effect(Atom(frame.fluent[0], args), tuple(cond), r.location, Via.AUX)
     return quantified(eff, schema.params)
-
-
-def _unify_into(pattern: Atom, head: Atom, inner: Atom) -> Atom | None:
-    """``inner`` with the head's variables replaced by the pattern's terms, and its own
-    variables (the rule's, not the head's) wildcards: ``modified(V) :- caused(V,X)`` says
-    nothing of the ``X`` of the frame's ``holds(V,X)``."""
-    sub: dict[str, Term] = {}
-    for pa, ha in zip(pattern.args, head.args, strict=True):
-        if isinstance(ha, Var) and not ha.is_wild:
-            sub[ha.name] = pa
-        elif ha != pa and not isinstance(pa, Var):
-            return None
-    own = {v for a in inner.args for v in term_vars(a)} - set(sub)
-    sub.update({v: WILD for v in own})
-    return Atom(inner.pred, tuple(subst_term(a, sub) for a in inner.args), inner.neg)
 
 
 def quantified(eff: Effect, params: Sequence[str]) -> Effect:

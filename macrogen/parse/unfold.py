@@ -69,7 +69,7 @@ def _unfold(rd: Reading, r: Rul, defs: dict[Key, list[Rule]]) -> list[Rul] | Non
             assert isinstance(lit, Lit)
             changed = True
             for d in defs[key(lit.atom)]:
-                new = _resolve(rule, lit, d)
+                new = resolve(rule, lit, d)
                 if new is not None:
                     step.append(new)
         rules = step
@@ -84,7 +84,7 @@ def _unfoldable(rd: Reading, b: BodyLit, defs: dict[Key, list[Rule]]) -> bool:
     return isinstance(b, Lit) and b.sign == POS and key(b.atom) in defs and rd.offset(b.atom) == 0
 
 
-def _resolve(rule: Rule, lit: Lit, definition: Rule) -> Rule | None:
+def resolve(rule: Rule, lit: Lit, definition: Rule) -> Rule | None:
     """``rule`` with ``lit`` replaced by the body of ``definition`` (its head unified with
     ``lit``): variables of the definition renamed apart, terms that differ as equalities."""
     taken = rule_vars(rule)
