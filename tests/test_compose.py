@@ -517,3 +517,58 @@ def test_a_partial_delete_does_not_make_a_wildcard_false(
     # the condition is read on the state between the steps: nothing on B2 there
     (comp,) = compose_all(load_domain([str(base)]), parse_spec(spec.read_text()))
     assert any("B2" in str(c) for c in comp.macro.schema.constraints)
+
+
+GRID_OCCURS = """#const horizon=3.
+time(1..horizon).
+{ occurs(object(robot,R),action(move,D),T) : dir(D) } 1 :- robot(R), time(T).
+move(R,D,T) :- occurs(object(robot,R),action(move,D),T).
+at(R,C+D,T) :- move(R,D,T), at(R,C,T-1).
+:- move(R,D,T), at(R,C,T-1), not cell(C+D).
+at(R,C,T) :- at(R,C,T-1), not move(R,_,T), robot(R), time(T).
+at(R,C,0) :- start(R,C).
+:- goal(R,C), not at(R,C,horizon).
+"""
+
+
+def test_a_rule_over_a_registered_auxiliary_and_the_state_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe in asprilo's style: `move/3` is derived from the action `occurs/3`,
+    and the base's effect and constraint read it with the state at T-1. A macro applied them
+    only through its copy of the registry rule, at the state of its start: the copy of step 1
+    was left out (a later step moves the same robot), so the macro walked off the grid, and
+    the copy of step 2 moved the robot from where it started (`check` found both). Refused at
+    the rule; written over the action itself, the macro composes and checks equivalent."""
+    from macrogen.cli import main
+
+    spec = tmp_path / "two.macros"
+    spec.write_text(
+        "macro two(R,D1,D2) = occurs(object(robot,R),action(move,D1)) ; "
+        "occurs(object(robot,R),action(move,D2)).\n"
+    )
+    base = tmp_path / "grid.lp"
+    base.write_text(GRID_OCCURS)
+    out = tmp_path / "two.lp"
+    assert main(["compose", str(base), str(spec), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{base}:6:1: this rule reads move/3, which occurs derives")
+    assert "its step 1" in err and not out.exists()
+    # the constraint over the action: the effect rule is still refused, for step 2
+    on_action = ":- occurs(object(robot,R),action(move,D),T), at(R,C,T-1), not cell"
+    base.write_text(GRID_OCCURS.replace(":- move(R,D,T), at(R,C,T-1), not cell", on_action))
+    assert main(["compose", str(base), str(spec), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{base}:5:1: this rule reads move/3") and "its step 2" in err
+    # both over the action: composed, and clingo finds no difference from the two steps
+    direct = GRID_OCCURS.replace(
+        "move(R,D,T), at(", "occurs(object(robot,R),action(move,D),T), at("
+    )
+    base.write_text(direct)
+    assert main(["compose", str(base), str(spec), "--out", str(out)]) == 0
+    inst = tmp_path / "inst.lp"
+    inst.write_text("robot(1). dir(-1;1). cell(1..3). start(1,1). goal(1,3).\n")
+    capsys.readouterr()
+    code = main(["check", str(base), str(out), "--instances", str(inst), "--spec", str(spec)])
+    text = capsys.readouterr().out
+    assert code in (0, 4) and "NOT EQUIVALENT" not in text, text

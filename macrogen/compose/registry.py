@@ -14,6 +14,7 @@ from macrogen.compose.macro import Bound, Frame
 from macrogen.compose.stages import Stages
 from macrogen.compose.states import touched
 from macrogen.compose.terms import TIME, add_new
+from macrogen.errors import CompositionError
 from macrogen.model import Atom, Domain, Fn, Role, Rule, Signature, Term, map_terms
 
 
@@ -67,6 +68,37 @@ def copy_dropped(domain: Domain, r: Rule, b: Bound, steps: Sequence[Bound]) -> b
     return bool(fed & touched(steps[b.index :]))
 
 
+def refuse_misplaced(domain: Domain, r: Rule, b: Bound, dropped: bool) -> None:
+    """A rule of the base that reads step ``b``'s registered auxiliary and the state itself
+    (asprilo's ``at(R,C+D,T) :- move(R,D,T), at(R,C,T-1).`` or ``:- move(R,D,T),
+    at(R,C,T-1), not cell(C+D).`` over ``move/3``, registered from ``occurs/3``) fires for the
+    macro through the copy of the registry rule at the macro's step, so it reads the state at
+    the macro's start: that is step ``b``'s own state only for the first step. And a
+    constraint whose copy is left out (above) holds for no step. Either way the macro would
+    differ from its steps; refused, at the rule, rather than composed wrong."""
+    assert isinstance(r.head, Atom)
+    aux = r.head.signature
+    fluents = set(domain.fluents)
+    for st in domain.statements:
+        if st.role not in (Role.CONSTRAINT, Role.EFFECT) or aux not in st.reads:
+            continue
+        lost = dropped and st.role == Role.CONSTRAINT
+        if not lost and (b.index == 1 or not fluents & set(st.reads)):
+            continue
+        why = (
+            "the macro leaves that step's copy of the rule out, since a later step changes "
+            "what it feeds"
+            if lost
+            else "the copy at the macro's step reads the state at the macro's start"
+        )
+        raise CompositionError(
+            f"this rule reads {aux.name}/{aux.arity}, which {b.action.name} derives "
+            f"({r.location}), and the state: a macro cannot apply it to its step {b.index} "
+            f"({why}); write it with {b.action.name} in place of {aux.name}",
+            st.location,
+        )
+
+
 def registry(
     steps: Sequence[Bound], frame: Frame, stages: Stages, domain: Domain | None = None
 ) -> list[Rule]:
@@ -86,7 +118,10 @@ def registry(
         for r in shared(domain, b):
             # the parser registers only rules that derive an atom
             assert isinstance(r.head, Atom)
-            if domain is not None and copy_dropped(domain, r, b, steps):
+            dropped = domain is not None and copy_dropped(domain, r, b, steps)
+            if domain is not None:
+                refuse_misplaced(domain, r, b, dropped)
+            if dropped:
                 # an auxiliary that the base's effect rules read (the study's `affected`):
                 # copied at the macro's step it would add this step's effect at the macro's
                 # end, although a later step changes that fluent (the intermediate states
