@@ -310,6 +310,14 @@ def _interval_bound(c: Cmp, tvar: str, horizon: str) -> bool | None:
     return None
 
 
+def _asks_for_a_later_step(b: Lit, tvar: str, tm: TimeModel) -> bool:
+    """``not time(..)`` of any step, or ``time(T+k)`` with ``k > 0``."""
+    if b.sign != POS:
+        return True
+    ref = offset_in(b.atom.args[0], tvar, tm)
+    return ref is not None and ref.offset is not None and ref.offset > 0
+
+
 def _plain_var(t: Term, tvar: str) -> bool:
     return isinstance(t, Var) and t.name == tvar
 
@@ -326,6 +334,15 @@ def _strip_time_guards(
         if isinstance(b, Lit) and b.atom.pred == tm.time_pred and len(b.atom.args) == 1:
             if b.sign == POS and isinstance(b.atom.args[0], Var) and b.atom.args[0].name == tvar:
                 continue
+            if tvar is not None and _asks_for_a_later_step(b, tvar, tm):
+                # `not time(T+1)`: "T is the last step". The one-shot program at the horizon
+                # knows its last step; the multi-shot form has the time facts of the whole
+                # range while it grounds one step at a time, so it cannot tell
+                raise ClassificationError(
+                    f"{b} asks whether a later time step exists, which the multi-shot form "
+                    "cannot tell (it grounds the steps one at a time)",
+                    stm.location,
+                )
         if isinstance(b, Cmp) and tvar is not None and tm.horizon is not None:
             span = _interval_bound(b, tvar, tm.horizon)
             if span is not None:

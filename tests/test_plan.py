@@ -494,3 +494,54 @@ def test_check_and_suggest_refuse_intervals_that_would_fill_memory(
     line = len(text.splitlines()) + 2
     assert code == 2 and len(err.splitlines()) == 1, err
     assert err.startswith(f"{inst}:{line}:1: the intervals of this file make 2,000,000,0")
+
+
+LAST_STEP = """#const n=6.
+time(0..n).
+next(1,2). next(2,3). next(3,4). next(4,5).
+{ go(P,Q,T) : next(P,Q) } 1 :- time(T), T < n.
+:- go(P,Q,T), not at(P,T).
+at(Q,T+1) :- go(P,Q,T).
+at(P,T+1) :- at(P,T), time(T), T < n, not go(P,_,T).
+at(1,0).
+:- time(T), not time(T+1), not at(4,T).
+"""
+
+
+def _clingo_least_horizon(text: str, const: str, most: int = 10) -> int:
+    """The oracle: clingo alone, one-shot, the horizon constant raised until a model exists."""
+    import clingo
+
+    for h in range(most + 1):
+        ctl = clingo.Control(["-c", f"{const}={h}", "--warn=none"])
+        ctl.add("base", [], text)
+        ctl.ground([("base", [])])
+        if ctl.solve().satisfiable:
+            return h
+    raise AssertionError("no model up to the bound")
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        LAST_STEP,  # the goal at the step that has no successor
+        LAST_STEP.replace("time(T), T < n.\n:- go", "time(T), time(T+1).\n:- go"),
+    ],
+)
+def test_an_encoding_that_asks_for_the_last_step_is_solved_in_restart_mode(
+    text: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: `not time(T+1)` (and `time(T+1)` in a choice rule) means "the last
+    step" in the one-shot program; the multi-shot form grounded it with the time facts of the
+    whole range, found a plan of 0 steps, and its replay failed (exit 5). The incremental
+    engine now refuses such a literal and the restart engine solves it as written."""
+    enc = tmp_path / "last.lp"
+    enc.write_text(text)
+    empty = tmp_path / "i.lp"
+    empty.write_text("")
+    code, out, _ = run_cli(["plan", str(enc), str(empty)], capsys)
+    assert code == 0, out
+    first, second = out.splitlines()[:2]
+    assert first.startswith(f"restart mode, not incremental: {enc}:")
+    assert "asks whether a later time step exists" in first
+    assert second.startswith(f"optimal plan of {_clingo_least_horizon(text, 'n')} steps")
