@@ -578,3 +578,38 @@ def test_cli_mutants_json(capsys: pytest.CaptureFixture[str]) -> None:
     for m in data["mutants"]:
         assert m["status"] == "killed" and m["killed_by"] and m["symbolic"] == "not proved"
         assert m["by_symbolic"].startswith("the macro has the ")
+
+
+UNBOUNDED_CHOICE = """#const n=4.
+time(0..n).
+{ move(B,X,T) : block(B), place(X), B != X } 1 :- time(T).
+:- move(B,X,T), on(_,B,T).
+:- move(B,X,T), on(_,X,T), block(X).
+on(B,X,T+1) :- move(B,X,T).
+on(B,X,T+1) :- on(B,X,T), time(T), T < n, not moved(B,T).
+moved(B,T) :- move(B,_,T).
+:- goal(B,X), not on(B,X,n).
+"""
+
+
+def test_an_action_at_the_horizon_is_no_step_of_a_plan_the_check_compares(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: the choice rule has no `T < n`, so a plan may take an action at the
+    horizon, which changes nothing up to it. The plan level expanded it into the base's plan,
+    whose last step then undid the goal: NOT EQUIVALENT for a macro equal to its steps."""
+    base = tmp_path / "blocks.lp"
+    base.write_text(UNBOUNDED_CHOICE)
+    spec = tmp_path / "two.macros"
+    spec.write_text("macro two(B1,X1,B2,X2) = move(B1,X1) ; move(B2,X2).\n")
+    out = tmp_path / "two.lp"
+    assert main(["compose", str(base), str(spec), "--out", str(out)]) == 0
+    inst = tmp_path / "inst.lp"
+    inst.write_text(
+        "block(a;b;c). place(a;b;c;table).\n"
+        "on(a,table,0). on(b,a,0). on(c,table,0).\ngoal(a,b). goal(b,c).\n"
+    )
+    capsys.readouterr()
+    status, text, _ = _cli(capsys, str(base), str(out), "--instances", str(inst))
+    assert status in (0, 4) and "NOT EQUIVALENT" not in text, text
+    assert "agree" in text and " no" not in text.split("agree", 1)[1].splitlines()[1]

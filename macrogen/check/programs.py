@@ -304,10 +304,15 @@ class Context:
             + self.occ(enc)
             + f"#show {P}occ/2.\n#project {P}occ/2.\n"
         )
-        out = []
+        out: list[list[tuple[int, clingo.Symbol]]] = []
         for syms in self.solver.models(text, enc.horizon, h, "plans", limit):
+            # an action at the horizon (a choice rule without `T < n`) changes only the
+            # state past it: no step of the plan, as the planner reads plans
             steps = sorted(
-                (s.arguments[0].number, s.arguments[1]) for s in syms if s.name == f"{P}occ"
+                (s.arguments[0].number, s.arguments[1])
+                for s in syms
+                if s.name == f"{P}occ" and s.arguments[0].number < h
             )
-            out.append(steps)
+            if steps not in out:
+                out.append(steps)
         return out
