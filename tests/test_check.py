@@ -613,3 +613,36 @@ def test_an_action_at_the_horizon_is_no_step_of_a_plan_the_check_compares(
     status, text, _ = _cli(capsys, str(base), str(out), "--instances", str(inst))
     assert status in (0, 4) and "NOT EQUIVALENT" not in text, text
     assert "agree" in text and " no" not in text.split("agree", 1)[1].splitlines()[1]
+
+
+ROBOTS_IN_A_ROW = """#const horizon=3.
+time(1..horizon).
+{ move(R,D,T) : dir(D) } 1 :- robot(R), time(T).
+at(R,C+D,T) :- move(R,D,T), at(R,C,T-1).
+:- move(R,D,T), at(R,C,T-1), not cell(C+D).
+at(R,C,T) :- at(R,C,T-1), not move(R,_,T), robot(R), time(T).
+:- at(R,C,T), at(R',C,T), R < R'.
+:- move(R,D,T), at(R,C,T-1), move(R',D',T), at(R',C+D,T-1), C+D+D' = C, R != R'.
+:- goal(R,C), not at(R,C,horizon).
+"""
+
+
+def test_the_base_plan_of_a_parallel_encoding_is_replayed_step_by_step_not_action_by_action(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: robot 1 follows robot 2 in the same step. Replayed one action after
+    the other, robot 1 entered robot 2's cell first, and the check said the macro encoding
+    rejects the base's optimal plan: NOT EQUIVALENT for a macro equal to its steps."""
+    base = tmp_path / "robots.lp"
+    base.write_text(ROBOTS_IN_A_ROW)
+    spec = tmp_path / "two.macros"
+    spec.write_text("macro two(R,D1,D2) = move(R,D1) ; move(R,D2).\n")
+    out = tmp_path / "two.lp"
+    assert main(["compose", str(base), str(spec), "--out", str(out)]) == 0
+    inst = tmp_path / "inst.lp"
+    inst.write_text(
+        "robot(1;2). dir(-1;1). cell(1..4).\nat(1,1,0). at(2,2,0).\ngoal(1,2). goal(2,3).\n"
+    )
+    capsys.readouterr()
+    status, text, _ = _cli(capsys, str(base), str(out), "--instances", str(inst))
+    assert status in (0, 4) and "NOT EQUIVALENT" not in text, text

@@ -109,12 +109,17 @@ def _check_base_plan(s: Session, length: int, info: dict[str, Any]) -> None:
     keeps every simple action."""
     c = s.c
     for found in c.plans(c.base, length, 1):
-        steps = [(a.name, [str(x) for x in a.arguments]) for _, a in found]
-        for traj in c.run(c.base, steps, goal=True, kind="validate", limit=1):
+        # the actions of each step taken together: in a parallel base (several robots a
+        # step) one after another they could collide where the plan has them move at once
+        groups: dict[int, list[tuple[str, list[str]]]] = {}
+        for k, a in found:
+            groups.setdefault(k, []).append((a.name, [str(x) for x in a.arguments]))
+        steps = [groups[k] for k in sorted(groups)]
+        for traj in c.run_steps(c.base, steps, goal=True, kind="validate", limit=1):
             for st in traj:
                 s.add_state(st, "state along the base's plan")
         if set(c.kept) == set(c.base.actions):
-            ok = c.run(c.macro, steps, goal=True, kind="validate", limit=1)
+            ok = c.run_steps(c.macro, steps, goal=True, kind="validate", limit=1)
             info["base_plan_in_macro_encoding"] = bool(ok)
             if not ok:
                 plan_difference(
