@@ -158,7 +158,10 @@ scale() {
     # configuration (standard.lp recognised: its bound), 2 objects a class, 300 s
     db=$OUT/scale-simple.sqlite
     "$M" generate --model simple --links $(seq -s, 4 20) --angles 4,6,8,12 --per-class 2 --seed 2031 --out $INST/scale-simple
-    TIMEOUT=300 bench $db incremental "" "Standard-default=$B/standard.lp" $INST/scale-simple
+    # the default races the search against the stages (two processes a run: one at a time);
+    # the search alone (--no-race) is the default before the race
+    JOBS=1 TIMEOUT=300 bench $db incremental "" "Standard-default=$B/standard.lp" $INST/scale-simple
+    TIMEOUT=300 bench $db incremental "--no-race" "Standard-search=$B/standard.lp" $INST/scale-simple
     "$M" report --db $db --format markdown --output $OUT/scale-simple-report.md --plot $OUT/scale-simple-cactus.png --log-y
     lengths $db $OUT/scale-simple-lengths.md
     return

@@ -66,8 +66,9 @@ def _stand_in(timings: dict[str, tuple[float, Any]]):  # type: ignore[no-untyped
     return plan_checked
 
 
-def _race_of(timings: dict[str, tuple[float, Any]]) -> Plan | None:
-    raced, _ = _race.race(_stand_in(timings), ["e.lp"], ["i.lp"], {}, 60.0, None)
+def _race_of(timings: dict[str, tuple[float, Any]], exact: bool = False) -> Plan | None:
+    options = {} if exact else {"satisficing": True}
+    raced, _ = _race.race(_stand_in(timings), ["e.lp"], ["i.lp"], options, 60.0, None)
     return raced
 
 
@@ -149,3 +150,40 @@ def test_a_proven_optimal_plan_ends_the_race_at_once(monkeypatch: pytest.MonkeyP
     raced = _race_of({"search": (30.0, TIMEOUT), "stages": (0.1, _plan(10, True, "stages"))})
     assert raced is not None and raced.stats["race"]["won"] == "stages"
     assert raced.stats["race"]["search"] == "stopped: the other answered"  # not waited for
+
+
+def test_the_exact_race_takes_the_stages_plan_only_at_the_lower_bound() -> None:
+    """Exact: a plan in stages at the lower bound is optimal and answers at once; one above
+    it is no exact answer, and the search answers (its own plan, or its time-out)."""
+    raced = _race_of(
+        {"search": (30.0, TIMEOUT), "stages": (0.1, _plan(10, True, "stages"))}, exact=True
+    )
+    assert raced is not None and raced.stats["race"]["won"] == "stages" and raced.optimal
+    raced = _race_of(
+        {"search": (0.5, _plan(11, True, "search")), "stages": (0.1, _plan(12, False, "s"))},
+        exact=True,
+    )
+    assert raced is not None and raced.stats["who"] == "search" and raced.length == 11
+    assert "not proven optimal, not reported" in raced.stats["race"]["stages"]
+    raced = _race_of({"search": (0.5, TIMEOUT), "stages": (0.1, _plan(12, False, "s"))}, exact=True)
+    assert (
+        raced is not None
+        and raced.status is PlanStatus.TIMEOUT
+        and raced.stats["race"]["won"] is None
+    )
+
+
+def test_the_exact_default_races_on_the_simple_model_and_reports_the_closed_form(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """End to end, the shortest command: whichever answers, the plan has the closed form's
+    length and is called optimal; --plain never races."""
+    ((_, inst),) = A.generate("simple", [5], [6], 1, 3)
+    path = tmp_path / "i.lp"
+    path.write_text(A.write_instance(inst))
+    standard = str(ROOT / "encodings/base/standard.lp")
+    for extra in ([], ["--plain"]):
+        code = main(["plan", standard, str(path), "--timeout", "60", "--json", *extra])
+        data = json.loads(capsys.readouterr().out)
+        assert code == 0 and data["optimal"] and data["length"] == A.simple_optimum(inst)
+        assert ("race" in data["stats"]) == (not extra)

@@ -115,12 +115,14 @@ def test_plan_under_sigterm_and_sigkill_takes_its_planning_child(tmp_path: Path)
     (big,) = instances(tmp_path, 3000, 4, 1)  # grounds for long
     for sig in (signal.SIGTERM, signal.SIGKILL):
         plan = Spawned(tmp_path, "plan", SAES, big, "--timeout", "120")
-        assert eventually(lambda plan=plan: bool(children(plan.pid)))
-        (child,) = children(plan.pid)
+        # the search and the stages race, each in a child (one, with --no-race)
+        assert eventually(lambda plan=plan: len(children(plan.pid)) == 2)
+        kids = children(plan.pid)
         plan.send_signal(sig)
         code, _, err = plan.finish()
         assert code == (143 if sig == signal.SIGTERM else -signal.SIGKILL), err
-        assert eventually(lambda child=child: not alive(child), 10.0)  # PR_SET_PDEATHSIG
+        for child in kids:
+            assert eventually(lambda child=child: not alive(child), 10.0)  # PR_SET_PDEATHSIG
 
 
 def test_a_plan_still_grounding_at_its_time_limit_is_killed(tmp_path: Path) -> None:

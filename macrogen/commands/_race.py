@@ -1,4 +1,15 @@
-"""``plan --satisficing`` on an instance that a domain can stage: two searches raced.
+"""``plan`` on an instance that a domain can stage: the search and the stages raced.
+
+**Exact (the default).** A plan in stages whose length is the domain's lower bound is
+optimal however it was found (no plan is shorter than an admissible bound). In the simple
+model every plan in stages is (each stage fixes relative angles that no other joint's turn
+changes, and the bound is the closed form); in the extended model some are (6_12 of seed
+2029: 33 steps, the bound, in 6.5 s where the exact search timed out at 30 s). So the exact
+search and the stages run at once: the search's answer, or a plan of the stages at the lower
+bound, whichever comes first; a plan of the stages above the bound is no answer of an exact
+planner and is dropped (``stats.race`` says so).
+
+**Satisficing** (``--satisficing``).
 
 Measured on the articulated object (docs/benchmarks.md, "Satisficing, raced"): the
 satisficing search (with the shipped model's guidance) finds a plan at the lower bound, so a
@@ -45,7 +56,10 @@ def race(
     memory_limit: int | None,
 ) -> tuple[Plan | None, ChildOutcome | None]:
     """The answer of the race: a plan (its ``stats["race"]`` filled in), or, when neither
-    child returned one, None and the search's outcome (a memout, a deadline)."""
+    child returned one, None and the search's outcome (a memout, a deadline). Without
+    ``satisficing`` in ``options`` the search is the exact planner, and a plan of the stages
+    counts only when it is proven optimal (its length is the lower bound)."""
+    exact = not options.get("satisficing")
     staged = {**options, "stages": STAGES, "satisficing": False}
     calls: list[tuple[Callable[..., Any], tuple[Any, ...], dict[str, Any]]] = [
         (plan_checked, (encoding_files, instances, options), {}),
@@ -69,6 +83,9 @@ def race(
                 outcome_of_search = outcome
             result = _plan_of(outcome, name)
             if result is None or not result.solved:
+                continue
+            if exact and not result.optimal:  # the stages' plan, above the lower bound
+                ended[name] += " above the lower bound: not proven optimal, not reported"
                 continue
             held[name] = result
             if result.optimal or name == "search":

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from dataclasses import dataclass
 from typing import Any
@@ -124,8 +125,8 @@ def _search_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--no-race",
         action="store_true",
-        help="with --satisficing: the search alone, not raced against planning in stages "
-        "(the default when a domain plugin knows the instance)",
+        help="the search alone, not raced against planning in stages (the default on two "
+        "cores or more when a domain plugin knows the instance; --plain never races)",
     )
     p.add_argument(
         "--stages",
@@ -328,12 +329,11 @@ def plan_bounded(
 
 
 def _races(instances: list[str], options: dict[str, Any]) -> bool:
-    """Whether ``--satisficing`` races the search against planning in stages
-    (:mod:`._race`): one instance that a domain can stage, one thread for each of the two
-    (``--threads`` asks for the search's own portfolio instead), no ``--stages`` or
-    ``--no-race``."""
+    """Whether the search races planning in stages (:mod:`._race`): two cores or more, one
+    instance that a domain can stage, one thread for each of the two (``--threads`` asks for
+    the search's own portfolio instead), no ``--stages`` or ``--no-race``."""
     return (
-        bool(options.get("satisficing"))
+        (os.cpu_count() or 1) >= 2
         and "stages" not in options
         and options.get("threads", 1) == 1
         and len(instances) == 1
@@ -396,7 +396,7 @@ def run(args: argparse.Namespace) -> int:
         lower_bound=lower_bound if known else None,
         knowledge=knowledge,
         **({} if args.stages is None else {"stages": args.stages}),
-        **({"race": False} if args.no_race else {}),
+        **({"race": False} if args.no_race or args.plain else {}),
     )
     if isinstance(result, Memout):
         return print_memout(result, args.json)
@@ -449,7 +449,7 @@ def render(result: Plan) -> str:
         r = s["race"]
         won = f"{r['won']} answered" if r["won"] else "neither found a plan"
         head += (
-            f"satisficing, the search and the stages raced: {won} "
+            f"the search and the stages raced: {won} "
             f"(search: {r['search']}; stages: {r['stages']})\n"
         )
     if s.get("incremental_refused"):

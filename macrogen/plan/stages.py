@@ -137,7 +137,17 @@ def _stats(deadline: Deadline, stages: list[dict[str, Any]], options: dict[str, 
         "stages": stages,
         "stages_s": round(sum(seconds), 4),
         "satisficing": True,
+        "knowledge": _knowledge_stats(options.get("knowledge")),
     }
+
+
+def _knowledge_stats(known: Any) -> dict[str, Any]:
+    """What every stage loaded besides the encoding (the selection made once), as a plan
+    says it (``stats["knowledge"]``)."""
+    if hasattr(known, "to_json"):
+        out: dict[str, Any] = known.to_json()
+        return out
+    return {"model": None, "added": [], "reason": "none added: not asked for"}
 
 
 def _whole(
