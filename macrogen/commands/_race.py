@@ -3,8 +3,9 @@
 **Exact (the default).** A plan in stages whose length is the domain's lower bound is
 optimal however it was found (no plan is shorter than an admissible bound). In the simple
 model every plan in stages is (each stage fixes relative angles that no other joint's turn
-changes, and the bound is the closed form); in the extended model some are (6_12 of seed
-2029: 33 steps, the bound, in 6.5 s where the exact search timed out at 30 s). So the exact
+changes, and the bound is the closed form); in the extended model some are (on the 32
+objects of 8-11 links of docs/benchmarks.md, 3: found in 5-9 s, where the exact search took
+30-41 s). So the exact
 search and the stages run at once: the search's answer, or a plan of the stages at the lower
 bound, whichever comes first; a plan of the stages above the bound is no answer of an exact
 planner and is dropped (``stats.race`` says so).
@@ -26,9 +27,10 @@ their own (each under half of ``--memory-limit``), and the answer is
   :data:`PATIENCE_S`) to find a shorter one, and the shorter of the two is the answer.
 
 Each child replays its plan on the encoding as written before it returns it, as ``plan``
-always does. What either child raises for bad input is raised (the same input would fail
-both); a stage that the domain cannot write, or a stage without a plan, leaves the search to
-answer. ``stats.race`` says which answered and how the other ended.
+always does. What the search raises is raised (bad input fails both, and the search says it
+as a plan without the race would); what the stages raise (a stage that the domain cannot
+write, a stage without a plan) leaves the search to answer. ``stats.race`` says which
+answered and how the other ended.
 """
 
 from __future__ import annotations
