@@ -187,3 +187,24 @@ def test_the_exact_default_races_on_the_simple_model_and_reports_the_closed_form
         data = json.loads(capsys.readouterr().out)
         assert code == 0 and data["optimal"] and data["length"] == A.simple_optimum(inst)
         assert ("race" in data["stats"]) == (not extra)
+
+
+def test_no_plan_up_to_the_maximum_horizon_is_the_answer_the_stages_cannot_overrule() -> None:
+    """Found by the suite (a bench run with --max-horizon 1): the search refuted every horizon
+    up to the bound, and the stages, each within it, found 2 steps, past it. The search's "no
+    plan" ends the race, and a plan of the stages longer than the maximum is no answer."""
+    no_plan = Plan(PlanStatus.NO_PLAN, False, None, (), {"who": "search"})
+    raced = _race_of({"search": (0.3, no_plan), "stages": (30.0, None)}, exact=True)
+    assert raced is not None and raced.status is PlanStatus.NO_PLAN
+    assert raced.stats["race"]["stages"] == "stopped: the other answered"
+    options = {"max_horizon": 11}
+    raced, _ = _race.race(
+        _stand_in({"search": (0.5, TIMEOUT), "stages": (0.1, _plan(12, True, "s"))}),
+        ["e.lp"],
+        ["i.lp"],
+        options,
+        60.0,
+        None,
+    )
+    assert raced is not None and raced.status is PlanStatus.TIMEOUT
+    assert "longer than the maximum horizon 11" in raced.stats["race"]["stages"]

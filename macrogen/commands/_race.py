@@ -20,7 +20,9 @@ any size; planning in stages (``--stages 2``) solves every object from 8 to 11 l
 satisficing planner alone, and a machine has two cores: both run at once, in children of
 their own (each under half of ``--memory-limit``), and the answer is
 
-- the first plan that is proven optimal (its length is the lower bound), at once;
+- the first plan that is proven optimal (its length is the lower bound), at once, and the
+  search's "no plan up to the maximum horizon" too (a plan of the stages longer than that
+  maximum is no answer either);
 - the search's plan when it comes first: its schedule keeps it within about a tenth of the
   bound, and the stages' would rarely be shorter;
 - once the stages have a plan, the search gets as long again (at least
@@ -39,7 +41,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-from macrogen.plan import Plan, PlanStatus
+from macrogen.plan import DEFAULT_BOUND, Plan, PlanStatus
 from macrogen.processes import ChildOutcome, Children, answer
 
 __all__ = ["PATIENCE_S", "STAGES", "race"]
@@ -62,6 +64,7 @@ def race(
     ``satisficing`` in ``options`` the search is the exact planner, and a plan of the stages
     counts only when it is proven optimal (its length is the lower bound)."""
     exact = not options.get("satisficing")
+    bound = options.get("max_horizon") or DEFAULT_BOUND
     staged = {**options, "stages": STAGES, "satisficing": False}
     calls: list[tuple[Callable[..., Any], tuple[Any, ...], dict[str, Any]]] = [
         (plan_checked, (encoding_files, instances, options), {}),
@@ -84,7 +87,12 @@ def race(
             if name == "search":
                 outcome_of_search = outcome
             result = _plan_of(outcome, name)
+            if name == "search" and result is not None and result.status is PlanStatus.NO_PLAN:
+                break  # every horizon up to the bound refuted: no stages can beat that
             if result is None or not result.solved:
+                continue
+            if name == "stages" and (result.length or 0) > bound:
+                ended[name] += f", longer than the maximum horizon {bound}: not reported"
                 continue
             if exact and not result.optimal:  # the stages' plan, above the lower bound
                 ended[name] += " above the lower bound: not proven optimal, not reported"
