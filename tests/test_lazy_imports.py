@@ -73,6 +73,7 @@ def test_planning_loads_no_other_stage(tmp_path: Path) -> None:
             "macrogen.commands.plan",
             "macrogen.commands._limits",  # the command layer's checks of bad numbers
             "macrogen.commands._options",
+            "macrogen.commands._race",  # the search raced against the stages
         }
         wrong = {m for m in loaded for n in NOT_FOR_PLANNING if m == n or m.startswith(n + ".")}
         assert not wrong, argv

@@ -93,7 +93,9 @@ def test_plan_show_draws_the_plan_it_found(
     status, out, _ = run(
         ["plan", MAES, str(instance), "--start-horizon", "auto", "--show", str(svg)], capsys
     )
-    assert status == 0 and out.startswith(f"optimal plan of {length} steps")
+    # the first line says how the race ended, the next what was found
+    found = [ln for ln in out.splitlines() if not ln.startswith("the search and the stages")]
+    assert status == 0 and found[0].startswith(f"optimal plan of {length} steps")
     assert svg.read_text().count('<g id="axes_') == length + 1
 
 
