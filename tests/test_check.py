@@ -580,6 +580,23 @@ def test_cli_mutants_json(capsys: pytest.CaptureFixture[str]) -> None:
         assert m["by_symbolic"].startswith("the macro has the ")
 
 
+def _composed_and_checked(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], base_text: str, macro: str, inst: str
+) -> tuple[int, str]:
+    """``check`` of the base against its macro composed by ``compose``, on one instance."""
+    base = tmp_path / "base.lp"
+    base.write_text(base_text)
+    spec = tmp_path / "two.macros"
+    spec.write_text(macro + "\n")
+    out = tmp_path / "two.lp"
+    assert main(["compose", str(base), str(spec), "--out", str(out)]) == 0
+    instance = tmp_path / "inst.lp"
+    instance.write_text(inst)
+    capsys.readouterr()
+    status, text, _ = _cli(capsys, str(base), str(out), "--instances", str(instance))
+    return status, text
+
+
 UNBOUNDED_CHOICE = """#const n=4.
 time(0..n).
 { move(B,X,T) : block(B), place(X), B != X } 1 :- time(T).
@@ -598,19 +615,14 @@ def test_an_action_at_the_horizon_is_no_step_of_a_plan_the_check_compares(
     """Found by a probe: the choice rule has no `T < n`, so a plan may take an action at the
     horizon, which changes nothing up to it. The plan level expanded it into the base's plan,
     whose last step then undid the goal: NOT EQUIVALENT for a macro equal to its steps."""
-    base = tmp_path / "blocks.lp"
-    base.write_text(UNBOUNDED_CHOICE)
-    spec = tmp_path / "two.macros"
-    spec.write_text("macro two(B1,X1,B2,X2) = move(B1,X1) ; move(B2,X2).\n")
-    out = tmp_path / "two.lp"
-    assert main(["compose", str(base), str(spec), "--out", str(out)]) == 0
-    inst = tmp_path / "inst.lp"
-    inst.write_text(
+    status, text = _composed_and_checked(
+        tmp_path,
+        capsys,
+        UNBOUNDED_CHOICE,
+        "macro two(B1,X1,B2,X2) = move(B1,X1) ; move(B2,X2).",
         "block(a;b;c). place(a;b;c;table).\n"
-        "on(a,table,0). on(b,a,0). on(c,table,0).\ngoal(a,b). goal(b,c).\n"
+        "on(a,table,0). on(b,a,0). on(c,table,0).\ngoal(a,b). goal(b,c).\n",
     )
-    capsys.readouterr()
-    status, text, _ = _cli(capsys, str(base), str(out), "--instances", str(inst))
     assert status in (0, 4) and "NOT EQUIVALENT" not in text, text
     assert "agree" in text and " no" not in text.split("agree", 1)[1].splitlines()[1]
 
@@ -633,16 +645,11 @@ def test_the_base_plan_of_a_parallel_encoding_is_replayed_step_by_step_not_actio
     """Found by a probe: robot 1 follows robot 2 in the same step. Replayed one action after
     the other, robot 1 entered robot 2's cell first, and the check said the macro encoding
     rejects the base's optimal plan: NOT EQUIVALENT for a macro equal to its steps."""
-    base = tmp_path / "robots.lp"
-    base.write_text(ROBOTS_IN_A_ROW)
-    spec = tmp_path / "two.macros"
-    spec.write_text("macro two(R,D1,D2) = move(R,D1) ; move(R,D2).\n")
-    out = tmp_path / "two.lp"
-    assert main(["compose", str(base), str(spec), "--out", str(out)]) == 0
-    inst = tmp_path / "inst.lp"
-    inst.write_text(
-        "robot(1;2). dir(-1;1). cell(1..4).\nat(1,1,0). at(2,2,0).\ngoal(1,2). goal(2,3).\n"
+    status, text = _composed_and_checked(
+        tmp_path,
+        capsys,
+        ROBOTS_IN_A_ROW,
+        "macro two(R,D1,D2) = move(R,D1) ; move(R,D2).",
+        "robot(1;2). dir(-1;1). cell(1..4).\nat(1,1,0). at(2,2,0).\ngoal(1,2). goal(2,3).\n",
     )
-    capsys.readouterr()
-    status, text, _ = _cli(capsys, str(base), str(out), "--instances", str(inst))
     assert status in (0, 4) and "NOT EQUIVALENT" not in text, text
