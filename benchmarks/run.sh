@@ -193,6 +193,8 @@ scale() {
     TIMEOUT=120 bench $db restart "--plain" "SAES-plain=$B/saes.lp" $sub
     # --satisficing: the search raced against the stages, two processes a run: one at a time
     JOBS=1 TIMEOUT=120 bench $db incremental "--satisficing" "SAES-satisficing-raced=$B/saes.lp" $sub
+    # the exact default since stop 22: the search raced against the stages (one at a time)
+    JOBS=1 TIMEOUT=120 bench $db incremental "" "SAES-default-raced=$B/saes.lp" $sub
     "$M" report --db $db --format markdown --output $OUT/scale-configs-report.md --plot $OUT/scale-configs-cactus.png --log-y
     lengths $db $OUT/scale-configs-lengths.md
     return
