@@ -133,7 +133,10 @@ scale() {
   # SAES-default rows were made by the default before it (saes.lp solved as written)
   local db=$OUT/scale.sqlite
   if [ "${SCALE:-subset}" = full ] || [ "${SCALE:-subset}" = sample ]; then
-    # the goal's layout: 4-15 links at 4, 6, 8 and 12 angles, 5 objects per class, 300 s
+    # the goal's layout: 4-15 links at 4, 6, 8 and 12 angles, 5 objects per class, 300 s;
+    # the default since stop 22 races the search against the stages (two processes a run:
+    # one at a time); the store's SAES-default rows are an earlier default (saes.lp as
+    # written, the search alone)
     db=$OUT/scale-full.sqlite
     "$M" generate --model extended --links 4,5,6,7,8,9,10,11,12,13,14,15 --angles 4,6,8,12 --per-class 5 --seed 2029 --out $INST/scale-full-ext
     if [ "$SCALE" = sample ]; then
@@ -146,9 +149,9 @@ scale() {
           ln -sf "../../scale-full-ext/$c/instance_01.lp" "$INST/scale-full-sample/$c/instance_01.lp"
         fi
       done
-      TIMEOUT=300 bench $db incremental "" "SAES-default-compact=$B/saes.lp" $INST/scale-full-sample
+      JOBS=1 TIMEOUT=300 bench $db incremental "" "SAES-default-raced=$B/saes.lp" $INST/scale-full-sample
     else
-      TIMEOUT=300 bench $db incremental "" "SAES-default-compact=$B/saes.lp" $INST/scale-full-ext
+      JOBS=1 TIMEOUT=300 bench $db incremental "" "SAES-default-raced=$B/saes.lp" $INST/scale-full-ext
     fi
     "$M" report --db $db --format markdown --output $OUT/scale-full-report.md --plot $OUT/scale-full-cactus.png --log-y
     return
