@@ -35,7 +35,7 @@ from macrogen.model import (
 )
 from macrogen.walk import fresh_name, rule_vars, subst_rule
 
-__all__ = ["Case", "cases", "shared_parts"]
+__all__ = ["Case", "case_symbols", "cases", "shared_parts"]
 
 Symbol = tuple[str, int]
 
@@ -180,6 +180,12 @@ def cases(a: ActionSchema) -> list[Case]:
                 out.append(case)
         return out
     return []
+
+
+def case_symbols(a: ActionSchema, param: str) -> list[str]:
+    """The function symbols (``move/2``) that the parts of ``a`` name for ``param``; empty
+    when ``param`` is no generic parameter."""
+    return [f"{name}/{arity}" for name, arity in sorted(_symbols(a, param))]
 
 
 def shared_parts(a: ActionSchema) -> bool:

@@ -20,7 +20,7 @@ from macrogen.asp import parse_program
 from macrogen.check import check
 from macrogen.cli import main
 from macrogen.domains import lower_bound
-from macrogen.errors import ClassificationError, CompositionError, InputError
+from macrogen.errors import ClassificationError, CompositionError, InputError, SpecError
 from macrogen.model import Expansion, Fn, Num, Role, Step, Sym, Term, Var, term_vars
 from macrogen.parse import load_domain, read_domain_text
 from macrogen.pipeline import compile_macros
@@ -440,6 +440,17 @@ def test_a_macro_over_reified_actions_names_its_cases_by_their_terms(tmp_path: P
     wrong = tmp_path / "wrong.lp"
     wrong.write_text(text.replace(rule + "\n", ""))
     assert check(REIFIED, str(wrong), [THREE], depth=2).exit_status == 1
+
+
+@pytest.mark.parametrize("case", ["mov(X,Y)", "move(X,Y,Y)"])
+def test_a_case_the_action_does_not_name_is_refused_at_its_step(tmp_path: Path, case: str) -> None:
+    """A misspelt case (or one of another arity) would make a macro whose static
+    `action(mov(X,Y))` never holds: it would never apply, and nothing would say so."""
+    spec = tmp_path / "typo.macros"
+    spec.write_text(f"macro t(X,Y,Z) = occurs(move(Z,X)) ;\n  occurs({case}).\n")
+    with pytest.raises(SpecError, match=r"step 2 \(occurs\) names the case .*cases: move/2") as e:
+        compile_macros(REIFIED, str(spec))
+    assert e.value.location is not None and e.value.location.line == 2
 
 
 def test_a_spec_step_may_bind_a_parameter_to_a_function_term() -> None:

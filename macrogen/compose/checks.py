@@ -11,10 +11,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from macrogen.cases import case_symbols
 from macrogen.compose.macro import Bound
 from macrogen.compose.terms import ground
 from macrogen.errors import CompositionError, SpecError
-from macrogen.model import POS, Atom, BodyLit, Cmp, Domain, Lit, Num, Str, Sym, Var, term_vars
+from macrogen.model import POS, Atom, BodyLit, Cmp, Domain, Fn, Lit, Num, Str, Sym, Var, term_vars
 from macrogen.spec import MacroSpec
 from macrogen.walk import dedup
 
@@ -81,6 +82,24 @@ def check_types(name: str, domain: Domain, steps: Sequence[Bound]) -> None:
                         f"and a {kind} in {b.action.name}",
                         b.location,
                     )
+
+
+def check_cases(name: str, steps: Sequence[Bound]) -> None:
+    """A step that writes a function term for a reified parameter must name one of the
+    action's cases: ``occurs(pik(B))`` where the encoding has ``pick/1`` is a typo whose
+    macro would never apply, in silence (the static ``action(pik(B))`` is never true)."""
+    for b in steps:
+        for p, a in zip(b.action.params, b.args, strict=True):
+            if not isinstance(a, Fn):
+                continue
+            known = case_symbols(b.action, p)
+            if known and f"{a.name}/{len(a.args)}" not in known:
+                raise SpecError(
+                    f"macro '{name}': step {b.index} ({b.action.name}) names the case "
+                    f"{a.name}/{len(a.args)}, which no rule of the action names "
+                    f"(its cases: {', '.join(known)})",
+                    b.location,
+                )
 
 
 def _unary_types(static: Sequence[BodyLit], param: str) -> list[str]:

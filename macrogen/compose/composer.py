@@ -14,7 +14,13 @@ from pathlib import Path
 
 from macrogen.compose.aux_reads import carry_aux_reads
 from macrogen.compose.bindings import Binder
-from macrogen.compose.checks import check_consistent, check_static, check_types, head
+from macrogen.compose.checks import (
+    check_cases,
+    check_consistent,
+    check_static,
+    check_types,
+    head,
+)
 from macrogen.compose.effects import Effects
 from macrogen.compose.flatten import flatten
 from macrogen.compose.macro import Composition, Frame
@@ -68,6 +74,7 @@ def compose(
     steps = binder.bind_all()
     frame = Frame(spec.name, spec.location, head(spec, steps), steps)
     check_types(spec.name, domain, steps)
+    check_cases(spec.name, steps)
     carry_aux_reads(domain, frame)
     stages = Stages(frame, model, Changes(model, steps))
     diseq = Disequalities()
