@@ -413,8 +413,8 @@ def _find_horizon(
         head = rule.head
         if time_pred and isinstance(head, Atom) and head.pred == time_pred and len(head.args) == 1:
             arg = head.args[0]
-            if isinstance(arg, Interval) and isinstance(arg.hi, Sym):
-                facts[arg.hi.name] += 1
+            if isinstance(arg, Interval) and (name := constant_of(arg.hi)) is not None:
+                facts[name] += 1  # step(0..n) or step(0..n-1): the steps end at n
         tvars: set[str] = set()
         for b in rule.body:
             if isinstance(b, Lit) and b.atom.pred == time_pred and len(b.atom.args) == 1:

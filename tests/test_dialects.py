@@ -226,6 +226,46 @@ def test_an_encoding_that_only_includes_its_rules_plans_composes_and_checks(
     assert check(str(enc), str(out), [str(inst)]).exit_status in (0, 4)
 
 
+_STEPS_BELOW_N = """#const n = 4.
+step(0..n-1).
+location(B) :- block(B).
+location(table).
+{ move(B,L,T) } :- block(B), location(L), B != L, step(T), clear(B,T), on(B,L0,T), L0 != L.
+on(B,L,T+1) :- move(B,L,T).
+moved(B,T) :- move(B,_,T).
+on(B,L,T+1) :- on(B,L,T), step(T), not moved(B,T).
+clear(L,T) :- location(L), L != table, step(T), not covered(L,T).
+clear(table,T) :- step(T).
+covered(L,T) :- on(_,L,T).
+:- step(T), #count{ B,L : move(B,L,T) } > 1.
+:- goal_on(B,L), not on(B,L,n).
+"""
+
+_SUSSMAN = (
+    "block(a). block(b). block(c).\non(a,table,0). on(c,a,0). on(b,table,0).\n"
+    "goal_on(a,b). goal_on(b,c). goal_on(c,table).\n"
+)
+
+
+def test_steps_written_as_facts_up_to_the_constant_minus_one(tmp_path: Path) -> None:
+    """`step(0..n-1).` with the goal at `n`: the steps end at the constant (it was refused:
+    "cannot read the time steps 0..n-1")."""
+    enc = tmp_path / "blocks.lp"
+    enc.write_text(_STEPS_BELOW_N)
+    inst = tmp_path / "sussman.lp"
+    inst.write_text(_SUSSMAN)
+    assert load_domain(str(enc)).horizon == "n"
+    result = plan(str(enc), str(inst))
+    assert result.solved and result.optimal and result.length == 3  # the Sussman anomaly
+    (tmp_path / "two.macros").write_text("macro two(B1,L1,B2,L2) = move(B1,L1) ; move(B2,L2).\n")
+    out = tmp_path / "two.lp"
+    out.write_text(compile_macros(str(enc), str(tmp_path / "two.macros")).text())
+    macro_plan = plan(str(out), str(inst))
+    # two macro steps: a macro and a move, or two macros (optimal in steps, not in moves)
+    assert macro_plan.solved and macro_plan.length == 2 and len(macro_plan.expanded) in (3, 4)
+    assert macro_plan.stats["expansion_replayed"] is True
+
+
 def test_a_missing_include_is_one_located_line(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -69,6 +69,7 @@ def test_time_facts_with_a_number_and_no_bound() -> None:
         ("{ a(T) } :- time(T), T < n.\nf(T+1) :- f(T), time(T).\n", "n"),
         ("{ a(T) } :- time(T), n > T.\nf(T+1) :- f(T), time(T).\n", "n"),
         ("{ a(T) } :- time(T).\nf(T+1) :- f(T), time(T).\ntime(0..h).\n", "h"),
+        ("{ a(T) } :- time(T).\nf(T+1) :- f(T), time(T).\ntime(0..h-1).\n", "h"),
         ("#const k = 2.\n{ a(T) } :- time(T), T < k, T < m.\nf(T+1) :- f(T), time(T).\n", "k"),
     ],
 )
