@@ -493,6 +493,34 @@ def test_a_case_the_action_does_not_name_is_refused_at_its_step(tmp_path: Path, 
     assert e.value.location is not None and e.value.location.line == 2
 
 
+_TWO_WAY = """#const n = 3.
+time(0..n).
+fluent(on(B,L)) :- block(B), location(L), B != L.
+location(B) :- block(B).
+location(table).
+{ occurs(move(B,L),T) } :- block(B), location(L), B != L, time(T), T < n.
+:- occurs(move(B,L),T), holds(on(B2,B),T).
+holds(on(B,L),T+1) :- occurs(move(B,L),T).
+-holds(on(B,L0),T+1) :- occurs(move(B,L),T), holds(on(B,L0),T), L0 != L.
+holds(F,T+1) :- holds(F,T), not -holds(F,T+1), time(T), T < n.
+-holds(F,T+1) :- -holds(F,T), not holds(F,T+1), time(T), T < n.
+-holds(F,0) :- fluent(F), not holds(F,0).
+:- goal(F), not holds(F,n).
+"""
+
+
+def test_inertia_of_a_strongly_negated_fluent_is_refused_with_its_cause() -> None:
+    """Inertia both ways (Lifschitz's style): the frame rule of -holds is named as such, at
+    its line, with what to write instead (it was "derives holds/2 at T+1 without an action")."""
+    with pytest.raises(ClassificationError, match=r"frame rule of -holds/2 \(inertia both") as e:
+        read_domain_text(_TWO_WAY, "two_way.lp")
+    assert e.value.location is not None and e.value.location.line == 11
+    without = _TWO_WAY.replace(
+        "-holds(F,T+1) :- -holds(F,T), not holds(F,T+1), time(T), T < n.\n", ""
+    )
+    assert [a.name for a in read_domain_text(without, "one_way.lp").actions] == ["occurs"]
+
+
 def test_a_spec_step_may_bind_a_parameter_to_a_function_term() -> None:
     from macrogen.spec import parse_spec
 

@@ -8,7 +8,7 @@ without an action, a choice over time-indexed atoms whose step cannot be found.
 from __future__ import annotations
 
 from macrogen.errors import ClassificationError, SourceLocation
-from macrogen.model import Agg, Atom, Choice, Role, Rule
+from macrogen.model import POS, Agg, Atom, Choice, Lit, Role, Rule
 from macrogen.parse.phases import Phase, rule_phase
 from macrogen.parse.reading import TIME, Reading
 from macrogen.parse.rules import head_text
@@ -73,8 +73,17 @@ def _role(rd: Reading, rule: Rule, timed: bool, location: SourceLocation) -> Rol
     if off == 1:
         if rd.tm.levels.get(hk) == ACTION:
             return Role.AUX
+        sign = "-" if head.neg else ""
+        if head.neg and _carries_itself(rd, rule, head):
+            raise ClassificationError(
+                f"cannot read the frame rule of -{head.pred}/{hk[1]} (inertia both ways): "
+                f"macrogen reads -{head.pred} as the deletes of {head.pred}, derived by "
+                f"actions; drop this rule and read 'not {head.pred}(..)' where a rule reads "
+                f"-{head.pred}(..)",
+                location,
+            )
         raise ClassificationError(
-            f"cannot classify this rule: it derives {head.pred}/{hk[1]} at T+1 without "
+            f"cannot classify this rule: it derives {sign}{head.pred}/{hk[1]} at T+1 without "
             "an action (neither an effect 'f(..,T+1) :- a(..,T)' nor a frame rule "
             "'f(X,T+1) :- f(X,T), ...')",
             location,
@@ -83,6 +92,19 @@ def _role(rd: Reading, rule: Rule, timed: bool, location: SourceLocation) -> Rol
         return Role.AUX if rd.tm.levels.get(hk) == ACTION else Role.DERIVED
     raise ClassificationError(
         f"cannot classify this rule: {head} is neither at T nor at T+1", location
+    )
+
+
+def _carries_itself(rd: Reading, rule: Rule, head: Atom) -> bool:
+    """``-f(X,T+1) :- -f(X,T), ...``: the classical negation of a fluent made inertial."""
+    return any(
+        isinstance(b, Lit)
+        and b.sign == POS
+        and b.atom.neg
+        and b.atom.pred == head.pred
+        and rd.offset(b.atom) == 0
+        and rd.untime(b.atom).args == rd.untime(head).args
+        for b in rule.body
     )
 
 
