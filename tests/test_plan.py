@@ -305,6 +305,36 @@ def test_no_plan_up_to_the_bound(tmp_path: Path) -> None:
     assert result.stats["horizons"] == opt  # 0 .. opt-1, each refuted
 
 
+_LAMP = """#const n = 3.
+time(0..n).
+{ switch(L,T) } :- lamp(L), time(T), T < n, {read}(L,T).
+on(L,T+1) :- switch(L,T).
+off(L,T) :- lamp(L), time(T), not on(L,T).
+on(L,T+1) :- on(L,T), time(T), T < n.
+:- time(T), #count{ L : switch(L,T) } > 1.
+:- lamp(L), not on(L,n).
+"""
+
+
+@pytest.mark.parametrize(("read", "underived"), [("off", []), ("of", ["of/2 (lamp.lp:3:1)"])])
+def test_no_plan_names_what_is_read_and_never_derived(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], read: str, underived: list[str]
+) -> None:
+    """A misspelt precondition (`of(L,T)` for `off(L,T)`) leaves no plan at any horizon;
+    the answer names the predicate and its rule, and says nothing when the names are right
+    (two lamps, one switched a step: no plan in one step either way)."""
+    enc = tmp_path / "lamp.lp"
+    enc.write_text(_LAMP.replace("{read}", read))
+    inst = tmp_path / "two.lp"
+    inst.write_text("lamp(a). lamp(b).\n")
+    result = plan(str(enc), str(inst), max_horizon=1)
+    named = [u.replace(f"{tmp_path}/", "") for u in result.stats["underived"]]
+    assert result.status == "no_plan" and named == underived
+    assert main(["plan", str(enc), str(inst), "--max-horizon", "1"]) == 1
+    out = capsys.readouterr().out
+    assert ("note: no rule derives and no fact gives of/2" in out) == bool(underived)
+
+
 def test_time_out_is_a_status(tmp_path: Path) -> None:
     (inst,) = extended_instances(8, 12, 1, 1)
     result = plan(SAES, write(tmp_path, inst), timeout=0.5)

@@ -27,6 +27,7 @@ __all__ = [
     "clingo_error",
     "control",
     "ground",
+    "message_location",
     "models",
     "solve",
     "term_of",
@@ -102,13 +103,23 @@ def clingo_error(
         text = f"{text}: {'; '.join(notes)}"
     elif not text:
         text = lines[0]
-    parts = loc.split(":")
-    if len(parts) >= 3 and parts[1].isdigit() and parts[2].split("-")[0].isdigit():
-        where = SourceLocation(parts[0], int(parts[1]), int(parts[2].split("-")[0]))
-        if parts[0] == "<block>" and origins and int(parts[1]) in origins:
-            where = origins[int(parts[1])]  # a derived rule: report the rule it came from
+    where = message_location(loc, origins)
+    if where is not None:
         return EncodingSyntaxError(text.strip(), where)
     return EncodingSyntaxError(text.strip())
+
+
+def message_location(
+    line: str, origins: dict[int, SourceLocation] | None = None
+) -> SourceLocation | None:
+    """The place a clingo message starts with (``file:line:col-col: ...``); in a derived
+    program (``<block>``), the rule it came from."""
+    parts = line.split(":")
+    if len(parts) >= 3 and parts[1].isdigit() and parts[2].split("-")[0].isdigit():
+        if parts[0] == "<block>" and origins and int(parts[1]) in origins:
+            return origins[int(parts[1])]
+        return SourceLocation(parts[0], int(parts[1]), int(parts[2].split("-")[0]))
+    return None
 
 
 def control(options: Sequence[str], messages: Messages) -> clingo.Control:

@@ -456,7 +456,12 @@ def render(result: Plan) -> str:
         head += f"restart mode, not incremental: {s['incremental_refused']}\n"
     if result.status == "no_plan":
         below = "" if result.lower_bound is None else f", lower bound {result.lower_bound}"
-        return f"{head}no plan up to the maximum horizon: {timing}{below}\n"
+        notes = "".join(
+            f"note: no rule derives and no fact gives {read}, which a rule reads: it never "
+            "holds (a misspelt name?)\n"
+            for read in s.get("underived") or ()
+        )
+        return f"{head}no plan up to the maximum horizon: {timing}{below}\n{notes}"
     if result.status == "timeout":
         return f"{head}time out before a plan was found: {timing}\n"
     kind = "optimal plan" if result.optimal else "plan"

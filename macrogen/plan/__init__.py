@@ -39,6 +39,7 @@ from macrogen.plan.replay import replay, replay_expansion
 from macrogen.plan.result import EXIT_STATUS, Plan, PlanStatus, PlanStep, Value
 from macrogen.plan.search import Found, optimal
 from macrogen.plan.search import satisficing as satisficing_search
+from macrogen.plan.underived import underived_reads
 
 __all__ = [
     "EXIT_STATUS",
@@ -119,12 +120,27 @@ def plan(
     if refused is not None:
         stats["incremental_refused"] = str(refused)
     if found.status != "sat":
-        status = PlanStatus.TIMEOUT if found.status == "timeout" else PlanStatus.NO_PLAN
-        return Plan(status, False, None, (), _finish(stats, deadline), lower, None)
+        return _unsolved(prog, found, options, stats, deadline, lower)
     optimal_ = not satisficing and (start == 0 or start_horizon == "auto")
     how = (satisficing, optimal_, lower, replay_macros and replay_plan)
     given = _as_given(as_given, prog, dialects) if replay_plan else None
     return _solved(prog, found, options, stats, deadline, how, replay_plan, given)
+
+
+def _unsolved(
+    prog: Program,
+    found: Found,
+    options: list[str],
+    stats: dict[str, Any],
+    deadline: Deadline,
+    lower: int | None,
+) -> Plan:
+    """No plan up to the bound (with what is read and never derived, a likely cause), or a
+    time out."""
+    if found.status == "timeout":
+        return Plan(PlanStatus.TIMEOUT, False, None, (), _finish(stats, deadline), lower, None)
+    stats["underived"] = underived_reads(prog, options)
+    return Plan(PlanStatus.NO_PLAN, False, None, (), _finish(stats, deadline), lower, None)
 
 
 def _solved(
