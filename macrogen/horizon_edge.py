@@ -14,12 +14,12 @@ at the last step in one and allows it in the other. Such a rule is named, never 
 
 In: a rule, its time variable, the time model, its latest point (state ``T+k`` as ``k``, an
 action at ``T+k`` as ``k + 1/2``). Out: ``None`` when its instances past the horizon are
-void, else the text of what makes them apply.
+void, else what makes them apply, in words (its aggregate over action/2).
 """
 
 from __future__ import annotations
 
-from macrogen.model import POS, Agg, AggElem, Atom, Lit, Num, Rule, simplify
+from macrogen.model import POS, Agg, AggElem, Atom, BodyLit, Lit, Num, Rule, simplify
 from macrogen.timing import ACTION, TimeModel, key, offset_in
 from macrogen.walk import atoms_of, body_atoms
 
@@ -40,8 +40,22 @@ def applies_past_horizon(rule: Rule, tvar: str, tm: TimeModel, top: float) -> st
             return None  # false past the horizon: the instance is void
         if isinstance(b, Agg) and _false_on_nothing(b, tvar, tm, top):
             return None
-        reads.append(str(b))
+        reads.append(_described(b))
     return ", ".join(reads) if reads else None
+
+
+def _described(b: BodyLit) -> str:
+    """A literal in words the user's own text shows (the rule is in the internal form, its
+    time argument moved and its comparisons turned: its own text would not be theirs)."""
+    if isinstance(b, Agg):
+        return f"its {b.function or 'set'} aggregate over {_preds(b)}"
+    if isinstance(b, Lit):
+        return f"its negative literal of {b.atom.pred}/{len(b.atom.args)}"
+    return f"its conditional literal over {_preds(b)}"
+
+
+def _preds(b: BodyLit) -> str:
+    return ", ".join(dict.fromkeys(f"{a.pred}/{len(a.args)}" for a, _ in body_atoms(b)))
 
 
 def _point(atom: Atom, tvar: str, tm: TimeModel) -> float | None:

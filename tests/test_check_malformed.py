@@ -44,7 +44,7 @@ def test_a_rule_that_applies_past_the_horizon_has_no_multishot_form() -> None:
         to_multishot(program.parsed, program.tm, passing=False)
     assert err.value.location is not None
     assert (err.value.location.file, err.value.location.line) == (READ_NEXT, 31)
-    assert "not good(A,B,T+1)" in err.value.message
+    assert "its negative literal of good/3" in err.value.message
     # the base's unbounded `:- time(T), #count{ X : action(T,X) } > 1.` holds on nothing
     # past the horizon (0 > 1 is false): it has its multi-shot form
     base = load_program([BASE], [INSTANCE])
