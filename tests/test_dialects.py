@@ -9,6 +9,7 @@ itself) and the known optima of the puzzles."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import clingo
@@ -493,32 +494,124 @@ def test_a_case_the_action_does_not_name_is_refused_at_its_step(tmp_path: Path, 
     assert e.value.location is not None and e.value.location.line == 2
 
 
-_TWO_WAY = """#const n = 3.
+# ---------------------------------------------------------------------------------------------
+# inertia both ways (Lifschitz's style): -holds carried over as holds is, read as one way
+
+
+_TWO_WAY = """#const n = 4.
 time(0..n).
 fluent(on(B,L)) :- block(B), location(L), B != L.
 location(B) :- block(B).
 location(table).
 { occurs(move(B,L),T) } :- block(B), location(L), B != L, time(T), T < n.
 :- occurs(move(B,L),T), holds(on(B2,B),T).
+:- occurs(move(B,L),T), holds(on(B2,L),T), L != table.
 holds(on(B,L),T+1) :- occurs(move(B,L),T).
 -holds(on(B,L0),T+1) :- occurs(move(B,L),T), holds(on(B,L0),T), L0 != L.
 holds(F,T+1) :- holds(F,T), not -holds(F,T+1), time(T), T < n.
 -holds(F,T+1) :- -holds(F,T), not holds(F,T+1), time(T), T < n.
 -holds(F,0) :- fluent(F), not holds(F,0).
+:- time(T), #count{ A : occurs(A,T) } > 1.
+:- goal(F), not holds(F,n).
+"""
+_TWO_WAY_FRAME = "-holds(F,T+1) :- -holds(F,T), not holds(F,T+1), time(T), T < n.\n"
+_SUSSMAN_HOLDS = (
+    "block(a). block(b). block(c).\n"
+    "holds(on(a,table),0). holds(on(c,a),0). holds(on(b,table),0).\n"
+    "goal(on(a,b)). goal(on(b,c)). goal(on(c,table)).\n"
+)
+
+
+def _least_horizon_by_clingo(files: list[Path], most: int) -> int | None:
+    """The oracle: the least ``n`` at which clingo finds an answer set of the files."""
+    text = "".join(f.read_text() for f in files)
+    for h in range(most + 1):
+        ctl = clingo.Control(["--warn=none", "-c", f"n={h}"])
+        ctl.add("base", [], text)
+        ctl.ground([("base", [])])
+        if ctl.solve().satisfiable:
+            return h
+    return None
+
+
+def test_inertia_both_ways_reads_plans_composes_and_is_proved(tmp_path: Path) -> None:
+    """The frame rule of -holds is idle beside the deletes (macrogen.parse.negation): kept as
+    written, the rest read as the one-way program (it was refused: "derives holds/2 at T+1
+    without an action")."""
+    enc, inst = tmp_path / "two_way.lp", tmp_path / "sussman.lp"
+    enc.write_text(_TWO_WAY)
+    inst.write_text(_SUSSMAN_HOLDS)
+    domain = load_domain(str(enc))
+    assert [a.name for a in domain.actions] == ["occurs"]
+    (idle,) = [st for st in domain.statements if st.text == _TWO_WAY_FRAME.strip()]
+    assert idle.role == Role.UNUSED
+    result = plan(str(enc), str(inst))
+    assert result.solved and result.optimal
+    assert result.length == _least_horizon_by_clingo([enc, inst], 6) == 3
+    (tmp_path / "two.macros").write_text(
+        "macro two(X,Y,Z,W) = occurs(move(X,Y)) ; occurs(move(Z,W)).\n"
+    )
+    out = tmp_path / "two.lp"
+    out.write_text(compile_macros(str(enc), str(tmp_path / "two.macros")).text())
+    assert _TWO_WAY_FRAME in out.read_text()  # the user's rule, as written
+    macro_plan = plan(str(out), str(inst))
+    assert macro_plan.solved and macro_plan.length == 2 and len(macro_plan.expanded) == 3
+    assert macro_plan.stats["expansion_replayed"] is True
+    assert check(str(enc), str(out), [str(inst)], depth=2).exit_status == 0
+
+
+_TWO_WAY_SHIFT = """#const n = 4.
+step(1..n).
+fluent(on(B,L)) :- block(B), location(L), B != L.
+location(B) :- block(B).
+location(table).
+{ occurs(move(B,L),T) } :- block(B), location(L), B != L, step(T).
+:- occurs(move(B,L),T), holds(on(B2,B),T-1).
+:- occurs(move(B,L),T), holds(on(B2,L),T-1), L != table.
+holds(on(B,L),T) :- occurs(move(B,L),T).
+-holds(on(B,L0),T) :- occurs(move(B,L),T), holds(on(B,L0),T-1), L0 != L.
+holds(F,T) :- holds(F,T-1), not -holds(F,T), step(T).
+-holds(F,T) :- -holds(F,T-1), not holds(F,T), step(T).
+-holds(F,0) :- fluent(F), not holds(F,0).
+:- step(T), #count{ A : occurs(A,T) } > 1.
 :- goal(F), not holds(F,n).
 """
 
 
-def test_inertia_of_a_strongly_negated_fluent_is_refused_with_its_cause() -> None:
-    """Inertia both ways (Lifschitz's style): the frame rule of -holds is named as such, at
-    its line, with what to write instead (it was "derives holds/2 at T+1 without an action")."""
+def test_inertia_both_ways_with_the_action_at_t_reading_t_minus_1(tmp_path: Path) -> None:
+    """The same in the shift convention (`step(1..n)`): the multi-shot form's first step
+    reads `-holds(F,-1)`, which clingo names in parentheses; it was taken for a static
+    predicate "/1" defined nowhere, and the instance refused."""
+    enc, inst = tmp_path / "shift.lp", tmp_path / "sussman.lp"
+    text = _TWO_WAY_SHIFT
+    enc.write_text(text)
+    inst.write_text(_SUSSMAN_HOLDS)
+    assert str(load_domain(str(enc)).convention) == "shift"
+    result = plan(str(enc), str(inst))
+    assert result.solved and result.optimal
+    assert result.length == _least_horizon_by_clingo([enc, inst], 6) == 3
+
+
+@pytest.mark.parametrize(
+    ("change", "cause"),
+    [
+        # -holds read as a state of its own: a goal that a block is not somewhere
+        (":- goal(F), not holds(F,n).\n", r"the rule at two_way.lp:16:1 reads -holds"),
+        # the frame of -holds that does not stop where holds comes back
+        (_TWO_WAY_FRAME, r"it does not stop where holds\(..\) holds at the next step"),
+    ],
+)
+def test_inertia_both_ways_that_is_not_idle_is_refused_with_its_cause(
+    change: str, cause: str
+) -> None:
+    if change == _TWO_WAY_FRAME:
+        text = _TWO_WAY.replace(change, "-holds(F,T+1) :- -holds(F,T), time(T), T < n.\n")
+    else:
+        text = _TWO_WAY + ":- away(F), not -holds(F,n).\n"
     with pytest.raises(ClassificationError, match=r"frame rule of -holds/2 \(inertia both") as e:
-        read_domain_text(_TWO_WAY, "two_way.lp")
-    assert e.value.location is not None and e.value.location.line == 11
-    without = _TWO_WAY.replace(
-        "-holds(F,T+1) :- -holds(F,T), not holds(F,T+1), time(T), T < n.\n", ""
-    )
-    assert [a.name for a in read_domain_text(without, "one_way.lp").actions] == ["occurs"]
+        read_domain_text(text, "two_way.lp")
+    assert e.value.location is not None and e.value.location.line == 12
+    assert re.search(cause, e.value.message)
 
 
 def test_a_spec_step_may_bind_a_parameter_to_a_function_term() -> None:

@@ -8,7 +8,8 @@ without an action, a choice over time-indexed atoms whose step cannot be found.
 from __future__ import annotations
 
 from macrogen.errors import ClassificationError, SourceLocation
-from macrogen.model import POS, Agg, Atom, Choice, Lit, Role, Rule
+from macrogen.model import Agg, Atom, Choice, Role, Rule
+from macrogen.parse.negation import carries_itself, why_not_idle
 from macrogen.parse.phases import Phase, rule_phase
 from macrogen.parse.reading import TIME, Reading
 from macrogen.parse.rules import head_text
@@ -74,12 +75,15 @@ def _role(rd: Reading, rule: Rule, timed: bool, location: SourceLocation) -> Rol
         if rd.tm.levels.get(hk) == ACTION:
             return Role.AUX
         sign = "-" if head.neg else ""
-        if head.neg and _carries_itself(rd, rule, head):
+        if carries_itself(rd, rule, head):
+            why = why_not_idle(rd, rule, head)
+            if why is None:
+                return Role.UNUSED  # idle beside the deletes (.negation): kept as written
             raise ClassificationError(
                 f"cannot read the frame rule of -{head.pred}/{hk[1]} (inertia both ways): "
-                f"macrogen reads -{head.pred} as the deletes of {head.pred}, derived by "
-                f"actions; drop this rule and read 'not {head.pred}(..)' where a rule reads "
-                f"-{head.pred}(..)",
+                f"{why}; macrogen reads -{head.pred} as the deletes of {head.pred} and "
+                f"composes no state of -{head.pred} of its own (read 'not {head.pred}(..)' "
+                f"there, or drop this rule)",
                 location,
             )
         raise ClassificationError(
@@ -92,19 +96,6 @@ def _role(rd: Reading, rule: Rule, timed: bool, location: SourceLocation) -> Rol
         return Role.AUX if rd.tm.levels.get(hk) == ACTION else Role.DERIVED
     raise ClassificationError(
         f"cannot classify this rule: {head} is neither at T nor at T+1", location
-    )
-
-
-def _carries_itself(rd: Reading, rule: Rule, head: Atom) -> bool:
-    """``-f(X,T+1) :- -f(X,T), ...``: the classical negation of a fluent made inertial."""
-    return any(
-        isinstance(b, Lit)
-        and b.sign == POS
-        and b.atom.neg
-        and b.atom.pred == head.pred
-        and rd.offset(b.atom) == 0
-        and rd.untime(b.atom).args == rd.untime(head).args
-        for b in rule.body
     )
 
 

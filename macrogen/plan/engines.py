@@ -108,7 +108,11 @@ def check_defined(messages: Messages, program: Program) -> None:
 
 
 def signature_of(atom: str) -> tuple[str, int]:
-    """Name and arity of an atom as clingo prints it (commas inside terms do not count)."""
+    """Name and arity of an atom as clingo prints it (commas inside terms do not count; a
+    strongly negated atom comes in parentheses, ``(-holds(F,-1))``)."""
+    atom = atom.strip()
+    if atom.startswith("(") and atom.endswith(")"):
+        atom = atom[1:-1]
     name, paren, rest = atom.lstrip("-").partition("(")
     if not paren:
         return name, 0
