@@ -95,8 +95,8 @@ def load_program(
         )
     if not tm.actions:
         raise InputError(
-            "no actions found: an action is a choice rule head whose last argument is the "
-            "time step",
+            "no actions: an action is the atom of a choice rule head whose last argument "
+            "is the time step, e.g. '{ move(X,T) } :- ..., time(T), T < timemax.'",
             SourceLocation(enc[0]),
         )
     _refuse_choice_inertia(parsed, tm.positions, enc)
