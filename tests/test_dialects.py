@@ -578,6 +578,41 @@ holds(F,T) :- holds(F,T-1), not -holds(F,T), step(T).
 """
 
 
+def _towers(blocks: list[str], cuts: list[bool]) -> list[tuple[str, str]]:
+    """``on`` pairs of the blocks stacked in this order, a new tower where ``cuts`` says."""
+    out, below = [], "table"
+    for b, cut in zip(blocks, cuts, strict=True):
+        out.append((b, "table" if cut else below))
+        below = b
+    return out
+
+
+@settings(max_examples=8, deadline=None)
+@given(
+    start=st.permutations(["a", "b", "c", "d"]),
+    goal=st.permutations(["a", "b", "c", "d"]),
+    start_cuts=st.lists(st.booleans(), min_size=4, max_size=4),
+    goal_cuts=st.lists(st.booleans(), min_size=4, max_size=4),
+)
+def test_inertia_both_ways_plans_at_clingos_optimum(
+    start: list[str], goal: list[str], start_cuts: list[bool], goal_cuts: list[bool]
+) -> None:
+    """Random towers of four blocks: the optimum read through the idle frame of -holds is
+    the least horizon clingo finds on the encoding as written."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        enc, inst = Path(d) / "two_way.lp", Path(d) / "towers.lp"
+        enc.write_text(_TWO_WAY.replace("#const n = 4.", "#const n = 8."))
+        facts = ["block(a). block(b). block(c). block(d)."]
+        facts += [f"holds(on({b},{u}),0)." for b, u in _towers(start, [True, *start_cuts[1:]])]
+        facts += [f"goal(on({b},{u}))." for b, u in _towers(goal, [True, *goal_cuts[1:]])]
+        inst.write_text("\n".join(facts) + "\n")
+        result = plan(str(enc), str(inst))
+        assert result.solved and result.optimal
+        assert result.length == _least_horizon_by_clingo([enc, inst], 8)
+
+
 def test_inertia_both_ways_with_the_action_at_t_reading_t_minus_1(tmp_path: Path) -> None:
     """The same in the shift convention (`step(1..n)`): the multi-shot form's first step
     reads `-holds(F,-1)`, which clingo names in parentheses; it was taken for a static
