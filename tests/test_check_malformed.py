@@ -112,3 +112,59 @@ def test_api_malformed_macro_encodings_raise_only_macrogen_errors() -> None:
         with pytest.raises(MacrogenError) as err:
             check(BASE, str(BAD / name), [INSTANCE], depth=1, plans=2)
         assert err.value.location is not None and err.value.location.line > 0
+
+
+# ---------------------------------------------------------------------------------------------
+# coverage that is not what it seems: never "exhaustive" on a walk that could not start, or
+# that missed a state a plan reached
+
+_VISIT_LINE = """{ go(C,T) : cell(C) } 1 :- time(T), time(T+1).
+:- go(C,T), at(D,T), not adj(D,C).
+at(C,T+1) :- go(C,T).
+at(C,T+1) :- at(C,T), time(T+1), not moved(T).
+moved(T) :- go(_,T).
+visited(C,T+1) :- go(C,T).
+visited(C,T+1) :- visited(C,T), time(T+1).
+visited(C,0) :- at(C,0).
+last(T) :- time(T), not time(T+1).
+:- cell(C), last(T), not visited(C,T).
+"""
+
+
+def test_a_walk_with_no_initial_state_is_never_exhaustive(tmp_path: Path) -> None:
+    """The goal through `last(T)` is read at every step of the check's programs, so no
+    initial state is found and the walk meets nothing: it was reported closed, "exhaustive:
+    every one of the 3 reachable states" (those along the plans), on a macro encoding that
+    a wrong constraint kept from ever starting where the walker stands."""
+    from macrogen.pipeline import compile_macros
+
+    enc, inst = tmp_path / "visit.lp", tmp_path / "line.lp"
+    enc.write_text(_VISIT_LINE)
+    inst.write_text("time(0..4).\ncell(1..3).\nadj(1,2). adj(2,1). adj(2,3). adj(3,2).\nat(1,0).\n")
+    (tmp_path / "go2.macros").write_text("macro go2(A,B) = go(A) ; go(B).\n")
+    out = tmp_path / "go2.lp"
+    out.write_text(compile_macros(str(enc), str(tmp_path / "go2.macros")).text())
+    report = check(str(enc), str(out), [str(inst)], depth=None)
+    (r,) = report.instances
+    assert r.states["initial"] == 0
+    assert r.coverage.stopped == "no-initial" and not report.exhaustive
+
+
+def test_a_closed_walk_that_missed_a_plan_state_is_reopened() -> None:
+    """Every state along a plan is reachable: a closed walk that did not meet one had
+    incomplete successors, and what it left out is not known unreachable."""
+    from types import SimpleNamespace
+
+    from macrogen.check.instance import _reopen_if_a_plan_left_the_walk
+    from macrogen.check.report import Coverage
+
+    a, b = frozenset({"f(1)"}), frozenset({"f(2)"})
+    session = SimpleNamespace(
+        closed=True, reachable={a, b}, walked={a}, result=SimpleNamespace(coverage=Coverage())
+    )
+    _reopen_if_a_plan_left_the_walk(session)  # type: ignore[arg-type]
+    assert not session.closed and session.result.coverage.stopped == "open"
+    session.closed, session.walked = True, {a, b}
+    session.result.coverage.stopped = "closed"
+    _reopen_if_a_plan_left_the_walk(session)  # type: ignore[arg-type]
+    assert session.closed and session.result.coverage.stopped == "closed"

@@ -20,6 +20,15 @@ def check_instance(setup: Setup, instance: str, deadline_left: float | None) -> 
     return _run(Session(setup, instance, Deadline(deadline_left)))
 
 
+def _reopen_if_a_plan_left_the_walk(s: Session) -> None:
+    """A walk that closed must have met every state along the plans (each is reachable): one
+    it did not meet means that its successors missed some (a constraint of the last step
+    read at every step, say), and nothing it left out is known unreachable."""
+    if s.closed and not s.reachable <= s.walked:
+        s.closed = False
+        s.result.coverage.stopped = "open"
+
+
 def _run(s: Session) -> InstanceResult:
     """Initial states and the walk first (cheap), then the plan level and the states along
     its plans, then the perturbed states."""
@@ -35,6 +44,7 @@ def _run(s: Session) -> InstanceResult:
             before = len(s.origin)
             plan_level(s)
             r.states["plans"] = len(s.origin) - before
+            _reopen_if_a_plan_left_the_walk(s)
             transitions(s)
         perturb(s)
         transitions(s)

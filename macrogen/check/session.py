@@ -26,6 +26,7 @@ class Session:
         self.origin: dict[State, str] = {}
         self.reachable: set[State] = set()  # the states met from an initial state
         self.closed = False  # the walk met every reachable state
+        self.walked: set[State] = set()  # the states the walk met (the initial ones too)
         self.compared: set[State] = set()
         self.base_step: dict[State, tuple[dict[Key2, set[State]], list[Any]]] = {}
         self.detailed: dict[tuple[str, str], int] = {}

@@ -54,8 +54,11 @@ def explore(s: Session, initial: list[State]) -> None:
                         s.add_state(s2, f"breadth-first walk, depth {d}")
             frontier = nxt
         s.result.states["bfs"] = count
-        s.closed = not frontier and not truncated
-        s.result.coverage.stopped = "closed" if s.closed else "budget" if truncated else "depth"
+        s.closed = bool(initial) and not frontier and not truncated
+        s.walked = seen
+        stop = "closed" if s.closed else "budget" if truncated else "depth"
+        # no initial state (none could be computed): nothing was walked, nothing is closed
+        s.result.coverage.stopped = stop if initial else "no-initial"
 
 
 def perturb(s: Session) -> None:

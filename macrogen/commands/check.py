@@ -480,9 +480,16 @@ def _coverage(report: EquivalenceReport) -> str:
         return f"exhaustive: every one of the {visited} reachable states of {of}"
     stops = sorted({r.coverage.stopped for r in report.instances if not r.coverage.exhaustive})
     return (
-        f"sampled: {visited} reachable states of {of}, not all of them (the walk stopped at "
-        f"{' / '.join('its ' + s if s != 'closed' else 'a difference' for s in stops)})"
+        f"sampled: {visited} reachable states of {of}, not all of them (the walk "
+        f"{' / '.join(_STOPS.get(s, 'stopped at its ' + s) for s in stops)})"
     )
+
+
+_STOPS = {
+    "closed": "stopped at a difference",
+    "no-initial": "had no initial state to start from: none could be computed",
+    "open": "closed, yet missed a state that a plan reached: its successors are incomplete",
+}
 
 
 def _verdict(report: EquivalenceReport) -> list[str]:
