@@ -84,6 +84,8 @@ class TimeModel:
     step_param: str | None = None
     statics: set[Key] = field(default_factory=set)  # declared static: never time-indexed
     declared_fluents: set[Key] = field(default_factory=set)  # %@fluent, arity with time
+    # unary predicates given by facts alone (num(0..9)): a V bound by one ranges over it
+    domains: set[str] = field(default_factory=set)
 
     def is_timed(self, atom: Atom) -> bool:
         return (atom.pred, len(atom.args)) in self.positions
@@ -229,11 +231,13 @@ def analyse(
     else:
         tm.time_pred = _find_time_pred(rules, tm.positions, tm.statics)
         tm.horizon = horizon or _find_horizon(rules, tm.time_pred, parsed)
+    tm.domains = _fact_domains(rules) - {tm.time_pred}
     _find_positions(tm, rules)
     if not tm.multishot and tm.time_pred is None:
         # time(T) only beside atoms whose time argument is known from other rules
         tm.time_pred = _time_pred_of_vars(rules, tm)
         if tm.time_pred is not None:
+            tm.domains.discard(tm.time_pred)
             tm.positions = {k: v for k, v in tm.positions.items() if k != (tm.time_pred, 1)}
             tm.positions.update({k: k[1] - 1 for k in extra_actions or set()})
             _find_positions(tm, rules)
@@ -278,12 +282,28 @@ def _find_time_pred(
     _timed_at_same_step(rules, timed)
     timed -= {n for n, a in statics or () if a == 1}
     ranked = sorted(
-        (n for n in votes if n not in timed), key=lambda n: (n not in facts, -votes[n], n)
+        (n for n in votes if n not in timed),
+        key=lambda n: (n not in facts, -votes[n], n not in symbolic, n),
     )
     if ranked:
         return ranked[0]
     fallback = [n for n, _ in symbolic.most_common() if n not in timed]
     return fallback[0] if fallback else None
+
+
+def _fact_domains(rules: list[tuple[int, SourceStatement]]) -> set[str]:
+    """The unary predicates that only facts give (``num(0..9).``, ``num(1;2).``)."""
+    facts: set[str] = set()
+    derived: set[str] = set()
+    for _, s in rules:
+        rule = s.rule
+        assert rule is not None
+        for h in (rule.head,) if isinstance(rule.head, Atom) else ():
+            if len(h.args) == 1:
+                (derived if rule.body else facts).add(h.pred)
+        if isinstance(rule.head, Choice):
+            derived.update(e.lit.atom.pred for e in rule.head.elements)
+    return facts - derived
 
 
 def _timed_heads(rule: Rule, shifted: set[str]) -> set[str]:
@@ -304,20 +324,34 @@ def _timed_heads(rule: Rule, shifted: set[str]) -> set[str]:
 
 def _time_votes(rule: Rule, shifted: set[str], declared: dict[Key, int]) -> list[str]:
     """The unary body predicates of ``rule`` over a time variable (``time(T)`` or
-    ``time(T-1)``): one vote each for the time predicate."""
-    out = []
+    ``time(T-1)``): a vote each for the time predicate, one per rule (``succ(V,V+1) :-
+    num(V), num(V+1).`` is one sign, not two); one more for binding the step of a choice."""
+    unary = list(_unary_body(rule, declared))
+    out = {p for p, var in unary if var in shifted}
+    # num(V), num(V+1): both ends of a step in one domain, a successor relation over it
+    # (time rules bind the step once: time(T) beside f(X,T+1))
+    out -= {p for p, var in unary if sum(1 for q, w in unary if (q, w) == (p, var)) > 1}
+    head = rule.head
+    if isinstance(head, Choice) and head.elements:
+        # `{ move(X,Y,T) : .. } 1 :- time(T).`: what binds the step (the last argument, as
+        # in every style read: not the G that gripper(G) binds) of each chosen atom
+        common = set.intersection(*(_last_var(e.lit.atom) for e in head.elements))
+        return [*out, *{p for p, var in _unary_body(rule, declared) if var in common}]
+    return list(out)
+
+
+def _unary_body(rule: Rule, declared: dict[Key, int]) -> Iterator[tuple[str, str | None]]:
+    """The positive unary body atoms ``p(V)`` or ``p(V+k)`` of ``rule``: ``p`` and ``V``."""
     for b in rule.body:
-        if (
-            isinstance(b, Lit)
-            and b.sign == POS
-            and len(b.atom.args) == 1
-            and key(b.atom) not in declared
-        ):
-            arg = b.atom.args[0]
-            var = arg.name if isinstance(arg, Var) else _shifted_var(arg)
-            if var is not None and var in shifted:
-                out.append(b.atom.pred)
-    return out
+        if isinstance(b, Lit) and b.sign == POS and len(b.atom.args) == 1:
+            if key(b.atom) not in declared:
+                arg = b.atom.args[0]
+                yield b.atom.pred, arg.name if isinstance(arg, Var) else _shifted_var(arg)
+
+
+def _last_var(atom: Atom) -> set[str]:
+    last = atom.args[-1] if atom.args else None
+    return {last.name} if isinstance(last, Var) and not last.is_wild else set()
 
 
 def _timed_at_same_step(rules: list[tuple[int, SourceStatement]], timed: set[str]) -> None:
@@ -381,14 +415,21 @@ def _time_vars(rule: Rule, tm: TimeModel) -> set[str]:
             if len(b.atom.args) == 1 and isinstance(b.atom.args[0], Var):
                 found.add(b.atom.args[0].name)
     for a, _ in atoms_of(rule):
-        for t in a.args:
-            v = _shifted_var(t)
-            if v:
-                found.add(v)
         pos = tm.positions.get(key(a))
-        arg = a.args[pos] if pos is not None else None
+        if pos is None and key(a) not in tm.statics:
+            # the time argument not known yet: any V+k may be it, unless V ranges over a
+            # domain given by facts (succ(V,V+1) :- num(V), num(V+1).)
+            found.update(
+                v for t in a.args if (v := _shifted_var(t)) and v not in _domain_bound(rule, tm)
+            )
+        if pos is None or pos >= len(a.args):
+            continue
+        # known: only that argument is time, V+1 elsewhere is arithmetic (val(V+1,T))
+        arg = a.args[pos]
         if isinstance(arg, Var) and not arg.is_wild:
             found.add(arg.name)
+        elif (v := _shifted_var(arg)) is not None:
+            found.add(v)
     if tm.horizon is not None:
         for c in _comparisons(rule):
             iv = interval_var(c)
@@ -400,6 +441,19 @@ def _time_vars(rule: Rule, tm: TimeModel) -> set[str]:
                 if constant_of(other) == tm.horizon and not any(term_vars(other)):
                     found.update(term_vars(side))
     return found
+
+
+def _domain_bound(rule: Rule, tm: TimeModel) -> set[str]:
+    """The variables of ``rule`` bound by a unary predicate of facts that is not time."""
+    return {
+        b.atom.args[0].name
+        for b in rule.body
+        if isinstance(b, Lit)
+        and b.sign == POS
+        and b.atom.pred in tm.domains
+        and len(b.atom.args) == 1
+        and isinstance(b.atom.args[0], Var)
+    }
 
 
 def _find_horizon(

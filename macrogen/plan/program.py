@@ -12,6 +12,7 @@ from macrogen.errors import InputError, SourceLocation
 from macrogen.fileio import read_text
 from macrogen.model import Atom, Expansion
 from macrogen.parse.dialects import Back, Convention, normalize
+from macrogen.parse.directives import read_directives
 from macrogen.timing import Key, TimeModel, analyse
 
 __all__ = ["Program", "internal_text", "load_program"]
@@ -85,8 +86,15 @@ def load_program(
 
         macros = macro_directives(original)
     extra = {(m.name, len(m.params) + 1) for m in macros.values()}
-    parsed, convention = normalize(original, dialects, lambda p: analyse(p, extra))
-    tm = analyse(parsed, extra)
+    declared, _ = read_directives(original)  # as the reader reads them (%@static time/1)
+
+    def find(p: Parsed) -> TimeModel:
+        return analyse(
+            p, extra | declared["action"], fluents=declared["fluent"], statics=declared["static"]
+        )
+
+    parsed, convention = normalize(original, dialects, find)
+    tm = find(parsed)
     if tm.horizon is None:
         raise InputError(
             "cannot find the horizon: no constant bounds the time steps ('T < timemax', "

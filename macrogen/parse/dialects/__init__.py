@@ -41,6 +41,7 @@ from macrogen.parse.dialects.back import Back
 from macrogen.parse.dialects.incmode import MultiShot, is_multishot, to_one_shot
 from macrogen.timing import TimeModel
 from macrogen.timing import analyse as analyse_time
+from macrogen.walk import atoms_of
 
 __all__ = ["DIALECTS", "Back", "Convention", "MultiShot", "apply", "normalize", "writer_for"]
 
@@ -149,6 +150,8 @@ def normalize(
         _, fluents = shift.step_levels(parsed, tm)
         same = samestep.same_step_effects(parsed, tm, fluents)
         parsed = samestep.move_same_step(parsed, tm, fluents, same)
+    if moved or facts is not None or offset or action_shift or same:
+        _check_time_last(parsed, find(parsed), moved)
     convention = Convention(
         multishot=multishot,
         time_args=moved,
@@ -161,6 +164,36 @@ def normalize(
         pinned=pinned,
     )
     return parsed, convention
+
+
+def _check_time_last(parsed: Parsed, tm: TimeModel, moved: timearg.Moved) -> None:
+    """Once the time arguments found are moved last, time read again must find them last: a
+    predicate whose time then seems to stand elsewhere means that what was taken for time
+    is not (the Potassco guide's Hanoi, ``blocked(D-1,P,T)`` beside ``disk(1..3)``, read the
+    disk as the step), and planning on that reading would count something else than steps."""
+    odd = sorted((n, a, i) for (n, a), i in tm.positions.items() if i != a - 1)
+    if not odd:
+        return
+    n, a, i = odd[0]
+    were = ", ".join(f"{m}/{k} (argument {j + 1})" for m, k, j in moved)
+    after = f" once the time steps of {were} are moved last" if moved else ""
+    taken = f"with {tm.time_pred}/1 taken for the time steps, " if tm.time_pred else ""
+    raise ClassificationError(
+        f"cannot read the time steps consistently: {taken}{n}/{a} would take its step at "
+        f"argument {i + 1}{after}; macrogen reads one time argument per predicate, found "
+        "from a time predicate next to T+1 or a bound on the step (T < horizon), and here "
+        "they disagree",
+        _first_with(parsed, n, a),
+    )
+
+
+def _first_with(parsed: Parsed, name: str, arity: int) -> SourceLocation:
+    for s in parsed.statements:
+        if s.rule is not None and any(
+            x.pred == name and len(x.args) == arity for x, _ in atoms_of(s.rule)
+        ):
+            return s.location
+    return _first(parsed)
 
 
 def writer_for(domain: Domain) -> Back:
