@@ -335,6 +335,69 @@ def test_no_plan_names_what_is_read_and_never_derived(
     assert ("note: no rule derives and no fact gives of/2" in out) == bool(underived)
 
 
+_COUNTER = """#const n = 4.
+time(1..n).
+{ inc(T) ; dbl(T) } 1 :- time(T).
+val(V+1,T) :- inc(T), val(V,T-1).
+val(2*V,T) :- dbl(T), val(V,T-1), {read}(T-1).
+val(V,T) :- val(V,T-1), time(T), not inc(T), not dbl(T).
+armed(T) :- time(T).
+armed(0).
+val(1,0).
+:- goal(G), not val(G,n).
+"""
+
+
+@pytest.mark.parametrize(("read", "length"), [("armed", 2), ("armd", 3)])
+def test_a_plan_found_still_names_what_is_read_and_never_derived(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], read: str, length: int
+) -> None:
+    """A misspelt precondition of one action may leave a plan of the others (1 -> 4 by
+    three inc, not inc ; dbl): the plan is right for the program as written, and the note
+    says why it is longer than the user expects."""
+    enc = tmp_path / "counter.lp"
+    enc.write_text(_COUNTER.replace("{read}", read))
+    inst = tmp_path / "goal.lp"
+    inst.write_text("goal(4).\n")
+    result = plan(str(enc), str(inst))
+    assert result.solved and result.length == length
+    named = [u.replace(f"{tmp_path}/", "") for u in result.stats["underived"]]
+    assert named == ([] if read == "armed" else ["armd/1 (counter.lp:5:1)"])
+    assert main(["plan", str(enc), str(inst)]) == 0
+    out = capsys.readouterr().out
+    assert ("note: no rule derives and no fact gives armd/1" in out) == (read == "armd")
+
+
+_RINGS = """1 { shift(R,P,T) : ring(R), rod(P) } 1 :- steps(N), T = 1..N.
+shift(R,T) :- shift(R,_,T).
+at(R,P,0) :- start(R,P).
+at(R,P,T) :- shift(R,P,T).
+at(R,P,T+1) :- at(R,P,T), not shift(R,T+1), not steps(T).
+covered(R-1,P,T+1) :- at(R,P,T), not steps(T).
+covered(R-1,P,T) :- covered(R,P,T), ring(R).
+:- shift(R,P,T), covered(R-1,P,T).
+:- shift(R,T), at(R,P,T-1), covered(R,P,T).
+:- target(R,P), not at(R,P,N), steps(N).
+:- not 1 { at(R,P,T) } 1, ring(R), steps(N), T = 1..N.
+"""
+
+
+def test_a_domain_counted_with_minus_one_is_not_taken_for_time(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rings counted with `R-1` beside `ring(1..2)`, the steps from a fact `steps(3)` (the
+    Potassco guide's way with Hanoi): the rings were read as the time steps, and the three
+    moves of two rings came out as an "optimal plan of 2 steps". Time read two ways is
+    refused, with the predicate whose time argument disagrees."""
+    enc, inst = tmp_path / "rings.lp", tmp_path / "two.lp"
+    enc.write_text(_RINGS)
+    inst.write_text("rod(l;m;r).\nring(1..2).\nstart(1..2,l).\ntarget(1..2,r).\nsteps(3).\n")
+    assert main(["plan", str(enc), str(inst)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") <= 1 and "cannot read the time steps consistently" in err
+    assert f"{enc}:" in err
+
+
 def test_time_out_is_a_status(tmp_path: Path) -> None:
     (inst,) = extended_instances(8, 12, 1, 1)
     result = plan(SAES, write(tmp_path, inst), timeout=0.5)

@@ -454,13 +454,13 @@ def render(result: Plan) -> str:
         )
     if s.get("incremental_refused"):
         head += f"restart mode, not incremental: {s['incremental_refused']}\n"
+    notes = "".join(
+        f"note: no rule derives and no fact gives {read}, which a rule reads: it never "
+        "holds (a misspelt name?)\n"
+        for read in s.get("underived") or ()
+    )
     if result.status == "no_plan":
         below = "" if result.lower_bound is None else f", lower bound {result.lower_bound}"
-        notes = "".join(
-            f"note: no rule derives and no fact gives {read}, which a rule reads: it never "
-            "holds (a misspelt name?)\n"
-            for read in s.get("underived") or ()
-        )
         return f"{head}no plan up to the maximum horizon: {timing}{below}\n{notes}"
     if result.status == "timeout":
         return f"{head}time out before a plan was found: {timing}\n"
@@ -474,7 +474,7 @@ def render(result: Plan) -> str:
         lines[0] += f", gap {100 * result.gap:.1f}%"
     lines[0] += f", start {s['start_horizon']}"
     lines.extend(step_lines(result))
-    return head + "\n".join(lines) + "\n"
+    return head + "\n".join(lines) + "\n" + notes
 
 
 def print_memout(memout: Memout, as_json: bool) -> int:

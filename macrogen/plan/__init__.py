@@ -175,6 +175,8 @@ def _solved(
     if satisficing and lower is not None and length == lower:
         optimal_ = True
     stats["expanded_length"] = sum(1 if s.expands_to is None else len(s.expands_to) for s in steps)
+    # a misspelt precondition may leave a plan, one that never uses its action
+    stats["underived"] = underived_reads(prog, options)
     return Plan(
         PlanStatus.SOLVED, optimal_, length, tuple(steps), _finish(stats, deadline), lower, h
     )
