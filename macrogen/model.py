@@ -543,8 +543,9 @@ class Expansion:
         return tuple(i for i, p in enumerate(self.params) if p not in seen)
 
     def text(self) -> str:
-        """``name(P,..) = a(..) ; b(..)``: the macro language, bindings explicit."""
-        head = f"{self.name}({','.join(self.params)})" if self.params else self.name
+        """``name(P,..) = a(..) ; b(..)``: the macro language, bindings explicit (``name()``
+        for a macro without parameters: without parentheses its bindings would be inferred)."""
+        head = f"{self.name}({','.join(self.params)})"
         return f"{head} = {' ; '.join(str(s) for s in self.steps)}"
 
 

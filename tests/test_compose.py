@@ -159,6 +159,16 @@ def test_a_macro_that_can_never_apply_is_refused(saes, spec: str, message: str) 
             "test.macros:1:11: release_links takes 5 arguments (L1,L2,J,G1,G2), not 3",
         ),
         ("macro m(A) = release_links(L1,L2,J,G1,G2).", "are used by its steps but not among"),
+        (
+            # the fresh variable of `_` is not the user's: the step is named, not "X2"
+            "macro m(L1,L2,J,G1) = release_links(L1,L2,J,G1,_).",
+            "test.macros:1:23: macro 'm': a `_` at step 1 (release_links) leaves an argument "
+            "free, but a macro with its parameters written (L1,L2,J,G1) needs every argument",
+        ),
+        (
+            "macro m(L1,L2,J,G1,G2) = release_links(L1,L2,J,G1,G2) ; move_link_to_central.",
+            "the inferred bindings of step 2 (move_link_to_central) leave an argument free",
+        ),
         ("macro m = n.\nmacro n = m.", "is cyclic"),
         ("macro release_links = take_links_to_move.", "has the name of an action"),
         ("macro m = a ; $b.", "test.macros:1:15: syntax error: unexpected character '$'"),
@@ -572,3 +582,41 @@ def test_a_rule_over_a_registered_auxiliary_and_the_state_is_refused(
     code = main(["check", str(base), str(out), "--instances", str(inst), "--spec", str(spec)])
     text = capsys.readouterr().out
     assert code in (0, 4) and "NOT EQUIVALENT" not in text, text
+
+
+COUNTER = """#const horizon=3.
+time(1..horizon).
+{ inc(T) ; dbl(T) } 1 :- time(T).
+val(V+1,T) :- inc(T), val(V,T-1).
+val(2*V,T) :- dbl(T), val(V,T-1).
+val(V,T) :- val(V,T-1), time(T), not inc(T), not dbl(T).
+val(1,0).
+:- goal(G), not val(G,horizon).
+"""
+
+
+def test_a_macro_without_parameters_plans_and_maps_back(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: `macro inc_dbl = inc ; dbl.` over actions without arguments was
+    composed with a `%@macro inc_dbl = inc() ; dbl()` line, which reads as bindings left to
+    inference, and `plan` refused the macro encoding compose had just written."""
+    from macrogen.cli import main
+
+    base = tmp_path / "counter.lp"
+    base.write_text(COUNTER)
+    spec = tmp_path / "counter.macros"
+    spec.write_text("macro inc_dbl = inc ; dbl.\n")
+    inst = tmp_path / "goal.lp"
+    inst.write_text("goal(4).\n")
+    out = tmp_path / "macros.lp"
+    assert main(["compose", str(base), str(spec), "--out", str(out)]) == 0
+    assert "%@macro inc_dbl() = inc() ; dbl()" in out.read_text()
+    capsys.readouterr()
+    assert main(["plan", str(out), str(inst)]) == 0
+    text = capsys.readouterr().out
+    # 1 -> 2 -> 4 is inc ; dbl, one macro step; expanded, the simple plan replays
+    assert "inc_dbl" in text and "inc" in text and "dbl" in text, text
+    capsys.readouterr()
+    code = main(["check", str(base), str(out), "--instances", str(inst), "--spec", str(spec)])
+    assert code in (0, 4) and "NOT EQUIVALENT" not in capsys.readouterr().out

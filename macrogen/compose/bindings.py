@@ -74,7 +74,8 @@ class Binder:
                 v = Var(self.fresh_var(p))
                 args.append(v)
                 chosen.append(f"{p}={v} (fresh)")
-        self.notes.append(f"{action.name}: " + ", ".join(chosen))
+        if chosen:  # an action without parameters has nothing to bind
+            self.notes.append(f"{action.name}: " + ", ".join(chosen))
         return tuple(args)
 
     def _shared(self, u: _Unifier, action: ActionSchema, bound: list[Bound]) -> None:

@@ -26,6 +26,25 @@ def head(spec: MacroSpec, steps: Sequence[Bound]) -> tuple[str, ...]:
     if spec.params is None:
         return tuple(used)
     missing = [v for v in used if v not in spec.params]
+    written = {v for s in spec.steps for a in s.args or () for v in term_vars(a)}
+    free = [
+        b
+        for b in steps
+        if any(v in missing and v not in written for a in b.args for v in term_vars(a))
+    ]
+    if free:
+        # a `_` or a step without arguments: its variable is one the user never wrote
+        b = free[0]
+        written_out = spec.steps[b.index - 1].args is not None
+        how = "a `_` at" if written_out else "the inferred bindings of"
+        verb = "leaves" if written_out else "leave"
+        raise SpecError(
+            f"macro '{spec.name}': {how} step {b.index} ({b.action.name}) {verb} an argument "
+            f"free, but a macro with its parameters written ({','.join(spec.params)}) needs "
+            "every argument among them: name it as a variable in the step and the "
+            "parameters, or leave the parameter list out to have it inferred",
+            b.location,
+        )
     if missing:
         raise SpecError(
             f"macro '{spec.name}': {', '.join(missing)} "

@@ -127,7 +127,8 @@ def _delete_aux(
     # only atoms that hold need stopping: the fluent itself binds what the delete leaves
     # open (a quantified delete's wildcards, a variable that differs from an added atom)
     body: list[BodyLit] = [Lit(sec.atom), Lit(target.d.timed(Atom(e.atom.pred, args), T))]
-    body.extend(target.timed(c) for c in e.condition)
+    # the condition may hold the atom already (``val(X) : val(X), not ..``): once is enough
+    body.extend(b for c in e.condition if (b := target.timed(c)) not in body)
     defining = Rule(Atom(name, (*args, T)), tuple(body))
     target.new.add((name, len(args) + 1))
     return Lit(Atom(name, (*head_args, T)), NOT), [defining]
