@@ -112,6 +112,43 @@ def test_a_macro_that_escapes_a_concurrency_aggregate_is_not_proved() -> None:
     assert "counts the steps of pgd but not pgd" in d.text
 
 
+_COUNTER = """#const horizon=3.
+time(1..horizon).
+{ inc(T) ; dbl(T) } 1 :- time(T).
+val(V+1,T) :- inc(T), val(V,T-1).
+val(2*V,T) :- dbl(T), val(V,T-1).
+val(V,T) :- val(V,T-1), time(T), not inc(T), not dbl(T).
+val(1,0).
+"""
+
+_DELETE_RULE = "inc_dbl__del_val(X1_,T) :- inc_dbl(T), val(X1_,T-1), not inc_dbl__val_3(X1_,T)."
+
+
+def test_a_delete_through_an_own_auxiliary_and_a_split_choice_are_proved(
+    tmp_path: Path,
+) -> None:
+    """Found by a probe: a choice over two actions is written as one choice rule each and a
+    bound (`:- #count{ inc : inc(T); dbl : dbl(T); inc_dbl : .. } > 1`), and the macro deletes
+    every value but the one it adds through `inc_dbl__del_val`: the check read the bound, the
+    frame's new exception and the auxiliary's rule as differences (NOT PROVED) where there
+    were none. Each is read as what it stands for; a changed auxiliary is still found."""
+    base = tmp_path / "counter.lp"
+    base.write_text(_COUNTER)
+    spec = tmp_path / "m.macros"
+    spec.write_text("macro inc_dbl = inc ; dbl.\n")
+    text = compile_macros(str(base), str(spec)).text()
+    assert _DELETE_RULE in text
+    report = _prove_text(load_domain([str(base)]), text)
+    assert report.status is ProofStatus.PROVED and report.program == (), report.differences()
+    # the delete no longer spares the value the macro adds: a difference, named as a delete
+    mutant = _prove_text(
+        load_domain([str(base)]),
+        text.replace(_DELETE_RULE, _DELETE_RULE.replace(", not inc_dbl__val_3(X1_,T)", "")),
+    )
+    assert mutant.status is ProofStatus.NOT_PROVED
+    assert any(d.kind == "delete" for d in mutant.differences()), mutant.differences()
+
+
 def test_a_changed_static_rule_is_not_proved(saes: Domain) -> None:
     text = Path(MAES).read_text()
     old = "far_side(L,L1,L2) :- connected(J,L1), connected(J,L2), L1 > L2, link(L), L > L1."

@@ -350,11 +350,28 @@ def prove_macro(
     def side(a: ActionSchema) -> Side:
         return side_of(a, timed, lambda _t, _b: "")
 
+    mine = replace(mine, registry=_without_delete_rules(mine.registry, macro, base))
     helpers = match_helpers(_onto(mine, m.params), base, macro, theirs, side, fixed, rules)
     found = compare_sides(side(helpers.schema), theirs, fixed, rules)
     diffs = tuple(_difference(f, "the macro", "the composition") for f in found.found)
     status = ProofStatus.NOT_PROVED if diffs else ProofStatus.PROVED
     return MacroProof(m.name, "macro", status, diffs, (*helpers.notes, *found.notes))
+
+
+def _without_delete_rules(registry: Sequence[Rule], d: Domain, base: Domain) -> tuple[Rule, ...]:
+    """``registry`` less the rules of auxiliaries of the macro encoding's own (not the
+    base's) that only frame exceptions read: the emitter's ``m__del_f(X,T)``, which the parser
+    reads as a delete of the action, compared as such (the composition has no such rule)."""
+    excepted = {
+        b.atom.pred
+        for s in d.statements
+        if s.role == "frame" and s.rule is not None
+        for b in s.rule.body
+        if isinstance(b, Lit) and b.sign == NOT
+    }
+    read = {r.name for s in d.statements if s.role != "frame" for r in s.reads}
+    own = excepted - read - {a.name for a in base.auxiliaries}
+    return tuple(r for r in registry if not (isinstance(r.head, Atom) and r.head.pred in own))
 
 
 def prove_kept(
@@ -384,32 +401,46 @@ def _named(e: AggElem | CondLit) -> set[str]:
     return {b.atom.pred for b in lits if isinstance(b, Lit)}
 
 
-def _normal(s: Statement, actions: set[str], macros: set[str]) -> tuple[str, set[str]]:
+_FLIPPED = {">": "<", "<": ">", ">=": "<=", "<=": ">=", "=": "=", "!=": "!="}
+
+
+def _normal(
+    s: Statement, rule: Rule | None, actions: set[str], macros: set[str]
+) -> tuple[str, set[str]]:
     """A statement that belongs to no action as a text to compare, and the actions its
-    aggregates count: frame rules lose their exceptions that name actions (those are the
-    actions' deletes), aggregates lose their elements that read a macro (the macros count
-    like the actions of their sequences, checked apart)."""
-    if s.rule is None:
+    aggregates count: frame rules lose their exceptions that name actions or what actions
+    derive (those are the actions' deletes, ``not m__del_f(X,T)`` a macro's), aggregates lose
+    their elements that read a macro (the macros count like the actions of their sequences,
+    checked apart) and read their guard from the left (``#count{..} > 1`` is ``1 <
+    #count{..}``, as clingo reads the one written back)."""
+    if rule is None:
         return " ".join(s.text.split()), set()
-    r = s.rule
     body: list[BodyLit] = []
     counted: set[str] = set()
-    for b in r.body:
+    for b in rule.body:
         if s.role == "frame" and isinstance(b, Lit) and b.sign == NOT and b.atom.pred in actions:
             continue
         if isinstance(b, Agg):
             elements = tuple(e for e in b.elements if not _named(e) & macros)
             counted.update(p for e in b.elements for p in _named(e) & actions)
             b = replace(b, elements=elements)
+            if b.left is None and b.right is not None and b.right[0] in _FLIPPED:
+                b = replace(b, left=(b.right[1], _FLIPPED[b.right[0]]), right=None)
         body.append(b)
-    return str(Rule(r.head, tuple(body))), counted
+    return str(Rule(rule.head, tuple(body))), counted
 
 
 def _rest(d: Domain, actions: set[str], macros: set[str]) -> dict[str, list[tuple[Any, ...]]]:
+    """The statements of ``d`` that belong to no action, by their compared text; the bounds
+    of a choice over several actions are among them (the emitter writes them apart)."""
+    owned = actions | {a.name for a in d.auxiliaries}  # m__del_f: derived from one action
     out: dict[str, list[tuple[Any, ...]]] = {}
     for s in d.statements:
-        if not s.actions and s.role not in ("show", "program"):
-            text, counted = _normal(s, actions, macros)
+        rules = [s.rule] if not s.actions else [r for r in s.extra if r.head is None]
+        if s.role in ("show", "program") or (s.actions and not rules):
+            continue
+        for rule in rules:
+            text, counted = _normal(s, rule, owned, macros)
             out.setdefault(text, []).append((counted, s.location))
     return out
 
