@@ -276,6 +276,31 @@ def test_a_missing_include_is_one_located_line(
     assert err.count("\n") == 1 and f"{tmp_path / 'enc.lp'}:2:1: cannot read the included" in err
 
 
+@pytest.mark.parametrize(
+    ("before", "refused"),
+    [
+        ("p(1)", True),  # the period forgotten: the included text would continue p(1)
+        ('p("a.")', True),  # a period inside a string ends nothing
+        ("p(1). % a comment.", False),
+        ("p(1). %* a block\ncomment *%", False),
+        ('#include "inc.lp".', False),
+        ("", False),
+    ],
+)
+def test_an_include_after_an_open_statement_is_refused_at_the_include(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], before: str, refused: bool
+) -> None:
+    """Found by a probe: with the period before `#include` missing, clingo's error came at
+    the end of the file (`unexpected EOF`), far from the cause."""
+    (tmp_path / "inc.lp").write_text("q(2).\n")
+    (tmp_path / "enc.lp").write_text(f'{before}\n#include "inc.lp".\n')
+    code = main(["parse", str(tmp_path / "enc.lp")])
+    err = capsys.readouterr().err
+    where = before.count("\n") + 2
+    expected = f"{tmp_path / 'enc.lp'}:{where}:1: syntax error, unexpected #include: the "
+    assert (expected in err and err.count("\n") == 1 and code == 2) is refused, err
+
+
 def test_minimize_and_heuristic_pass_through(tmp_path: Path) -> None:
     enc = tmp_path / "opt.lp"
     enc.write_text(

@@ -281,6 +281,7 @@ def _lex(name: str, text: str) -> list[_Include]:
     found: list[_Include] = []
     i, n = 0, len(text)
     line, start = 1, 0  # line number and the index where it starts
+    last = "."  # the last character of the program proper: a statement ends at "."
     while i < n:
         c = text[i]
         end = i + 1
@@ -298,9 +299,17 @@ def _lex(name: str, text: str) -> list[_Include]:
             where = SourceLocation(name, line, i - start + 1)
             if m is None:
                 raise EncodingSyntaxError('expected #include "file". or #include <incmode>.', where)
+            if last != ".":
+                # the included text would be read as the rest of the open statement
+                raise EncodingSyntaxError(
+                    "syntax error, unexpected #include: the statement before it does not "
+                    "end with a period",
+                    where,
+                )
             target = m.group(1) if m.group(1) is not None else m.group(2)
             found.append(_Include(i, m.end(), where, target, m.group(1) is None))
             end = m.end()
+            c = "."  # ends like a statement
         elif ord(c) > 127:
             raise EncodingSyntaxError(
                 f"unexpected character {c!r}: outside strings and comments a clingo program "
@@ -311,6 +320,8 @@ def _lex(name: str, text: str) -> list[_Include]:
             line += text.count("\n", i, end)
             nl = text.rfind("\n", i, end)
             start = start if nl < 0 else nl + 1
+        if not c.isspace() and c != "%":
+            last = c
         i = end
     return found
 
