@@ -59,7 +59,10 @@ def test_the_default_is_optimal_with_the_saes_knowledge(
         assert data["length"] == A.extended_optimum(inst)
         assert stats["knowledge"]["added"] == ["saes_symmetry.lp", "saes_bound.lp"]
         assert stats["knowledge"]["solved_as"] == "saes_compact.lp"
-        assert stats["start_horizon"] == A.extended_lower_bound(inst) == data["lower_bound"]
+        assert data["lower_bound"] == A.extended_lower_bound(inst)
+        # the stages may win the race with a plan at the bound (each stage starts its own)
+        if stats.get("race", {}).get("won") != "stages":
+            assert stats["start_horizon"] == data["lower_bound"]
         assert A.validate_plan(inst, data["plan"]).ok
 
 
