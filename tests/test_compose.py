@@ -616,7 +616,8 @@ def test_a_macro_without_parameters_plans_and_maps_back(
     assert main(["plan", str(out), str(inst)]) == 0
     text = capsys.readouterr().out
     # 1 -> 2 -> 4 is inc ; dbl, one macro step; expanded, the simple plan replays
-    assert "inc_dbl" in text and "inc" in text and "dbl" in text, text
+    # written as clingo writes atoms without arguments: `inc`, not `inc()`
+    assert "inc_dbl  =  inc ; dbl" in text and "()" not in text, text
     capsys.readouterr()
     code = main(["check", str(base), str(out), "--instances", str(inst), "--spec", str(spec)])
     assert code in (0, 4) and "NOT EQUIVALENT" not in capsys.readouterr().out

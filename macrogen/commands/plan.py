@@ -30,6 +30,7 @@ from macrogen.errors import InputError, SourceLocation
 from macrogen.fileio import Named, refuse_duplicates
 from macrogen.parse import dialect_names
 from macrogen.plan import MODES, Plan, PlanStatus, clingo_error, load_program, plan
+from macrogen.plan.result import action_text
 from macrogen.processes import ChildError, run_in_child
 
 __all__ = ["EXIT_MEMOUT", "KILL_GRACE_S", "Memout", "plan_bounded", "register", "render", "run"]
@@ -494,7 +495,7 @@ def step_lines(result: Plan) -> list[str]:
     for st in result.steps:
         line = f"  {st.step:>{width}}  {st}"
         if st.expands_to is not None:
-            inner = " ; ".join(f"{a}({','.join(str(x) for x in xs)})" for a, xs in st.expands_to)
+            inner = " ; ".join(action_text(a, xs) for a, xs in st.expands_to)
             line += f"  =  {inner}"
         lines.append(line)
     return lines

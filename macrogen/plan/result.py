@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any
 
-__all__ = ["EXIT_STATUS", "Plan", "PlanStatus", "PlanStep", "Value"]
+__all__ = ["EXIT_STATUS", "Plan", "PlanStatus", "PlanStep", "Value", "action_text"]
 
 Value = int | str
 
@@ -36,7 +36,12 @@ class PlanStep:
         return out
 
     def __str__(self) -> str:
-        return f"{self.action}({','.join(str(a) for a in self.args)})"
+        return action_text(self.action, self.args)
+
+
+def action_text(name: str, args: tuple[Value, ...]) -> str:
+    """An action as clingo writes it: ``inc`` with no argument, not ``inc()``."""
+    return f"{name}({','.join(map(str, args))})" if args else name
 
 
 @dataclass(frozen=True)
