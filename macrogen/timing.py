@@ -406,7 +406,9 @@ def _time_pred_of_vars(rules: list[tuple[int, SourceStatement]], tm: TimeModel) 
     return ranked[0] if ranked else None
 
 
-def _time_vars(rule: Rule, tm: TimeModel) -> set[str]:
+def _time_vars(rule: Rule, tm: TimeModel, weak: bool = True) -> set[str]:
+    """The candidates for ``rule``'s time variable; ``weak``: also ``V`` of a ``V+k`` in an
+    atom whose time argument is not known yet (a shift, or arithmetic: ``cell(X+1)``)."""
     found: set[str] = set()
     if tm.multishot:
         return found
@@ -414,22 +416,28 @@ def _time_vars(rule: Rule, tm: TimeModel) -> set[str]:
         if isinstance(b, Lit) and b.sign == POS and b.atom.pred == tm.time_pred:
             if len(b.atom.args) == 1 and isinstance(b.atom.args[0], Var):
                 found.add(b.atom.args[0].name)
+    maybe: set[str] = set()  # V of V+k in atoms whose time argument is not known yet
+    values: set[str] = set()  # variables at the other arguments of time-indexed atoms
     for a, _ in atoms_of(rule):
         pos = tm.positions.get(key(a))
-        if pos is None and key(a) not in tm.statics:
+        if pos is None and key(a) not in tm.statics and not _fact_domain(a, tm):
             # the time argument not known yet: any V+k may be it, unless V ranges over a
             # domain given by facts (succ(V,V+1) :- num(V), num(V+1).)
-            found.update(
+            maybe.update(
                 v for t in a.args if (v := _shifted_var(t)) and v not in _domain_bound(rule, tm)
             )
         if pos is None or pos >= len(a.args):
             continue
+        values.update(t.name for i, t in enumerate(a.args) if i != pos and isinstance(t, Var))
         # known: only that argument is time, V+1 elsewhere is arithmetic (val(V+1,T))
         arg = a.args[pos]
         if isinstance(arg, Var) and not arg.is_wild:
             found.add(arg.name)
         elif (v := _shifted_var(arg)) is not None:
             found.add(v)
+    # X of at(X,T) is a value, so cell(X+1) beside it is arithmetic, not a time shift
+    if weak:
+        found.update(maybe - values)
     if tm.horizon is not None:
         for c in _comparisons(rule):
             iv = interval_var(c)
@@ -441,6 +449,11 @@ def _time_vars(rule: Rule, tm: TimeModel) -> set[str]:
                 if constant_of(other) == tm.horizon and not any(term_vars(other)):
                     found.update(term_vars(side))
     return found
+
+
+def _fact_domain(atom: Atom, tm: TimeModel) -> bool:
+    """``num(V+1)`` where ``num`` is unary and given by facts alone: a domain, not time."""
+    return len(atom.args) == 1 and atom.pred in tm.domains
 
 
 def _domain_bound(rule: Rule, tm: TimeModel) -> set[str]:
@@ -496,7 +509,17 @@ def _find_horizon(
 
 
 def _find_positions(tm: TimeModel, rules: list[tuple[int, SourceStatement]]) -> None:
-    """Fixpoint: time arguments of predicates, and each rule's time variable."""
+    """Fixpoint: time arguments of predicates, and each rule's time variable. First from
+    what marks time for sure (``time(T)``, a bound by the horizon, a known time argument),
+    then with the shifts ``V+k`` too: a rule that reads ``lane(X+1,z)`` before any rule
+    has shown where ``at/3`` keeps its time would otherwise take ``X`` for the step."""
+    for weak in (False, True):
+        _positions_fixpoint(tm, rules, weak)
+
+
+def _positions_fixpoint(
+    tm: TimeModel, rules: list[tuple[int, SourceStatement]], weak: bool
+) -> None:
     changed = True
     while changed:
         changed = False
@@ -507,7 +530,7 @@ def _find_positions(tm: TimeModel, rules: list[tuple[int, SourceStatement]]) -> 
                 tvar = tm.step_param
                 cands = {tvar} if tvar else set()
             else:
-                cands = _time_vars(rule, tm)
+                cands = _time_vars(rule, tm, weak)
             if len(cands) > 1:
                 tm.rule_var[idx] = None  # several time points: a multi-time rule
                 continue

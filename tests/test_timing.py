@@ -126,3 +126,26 @@ def test_a_recursive_time_predicate_needs_its_directive() -> None:
     declared = time_model(text, statics={("time", 1)})
     assert (declared.time_pred, declared.horizon) == ("time", "n")
     assert declared.positions == {("a", 2): 1, ("f", 2): 1}
+
+
+ROBOT_1D = [
+    "#const horizon=2.\n",
+    "time(0..horizon).\ncell(0..4). lane(X,z) :- cell(X). robot(r).\nat(r,0,0).\n",
+    "{ right(R,T) : robot(R) } 1 :- time(T), T < horizon.\n",
+    ":- right(R,T), at(R,X,T), not lane(X+1,z).\n",
+    "at(R,X+1,T+1) :- right(R,T), at(R,X,T).\n",
+    "at(R,X,T+1) :- at(R,X,T), time(T), T < horizon, not right(R,T).\n",
+]
+
+
+@pytest.mark.parametrize("first", range(len(ROBOT_1D)))
+def test_arithmetic_in_a_static_is_not_a_time_shift_in_any_order(first: int) -> None:
+    """Found by a probe: `not lane(X+1,z)` beside `at(R,X,T)` made X a second time variable
+    (the constraint was dropped from the schema), or, read before the rules that show where
+    at/3 keeps its time, the step of the rule (at/3's time taken at X)."""
+    lines = [ROBOT_1D[first], *ROBOT_1D[:first], *ROBOT_1D[first + 1 :]]
+    parsed = parse_sources([("t.lp", "".join(lines))])
+    tm = analyse(parsed)
+    assert tm.positions == {("at", 3): 2, ("right", 2): 1}
+    (bound,) = [i for i, s in enumerate(parsed.statements) if "lane(X+1" in s.text]
+    assert tm.rule_var[bound] == "T"
