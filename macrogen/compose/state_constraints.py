@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from macrogen.compose.macro import Frame
 from macrogen.compose.stages import Stages
+from macrogen.compose.step_constraints import check_step_constraint, check_step_count
 from macrogen.compose.terms import TIME
 from macrogen.errors import CompositionError, SourceLocation
 from macrogen.model import (
@@ -34,6 +35,8 @@ def state_constraints(
     """The state constraints on the states before steps 2..n of the macro."""
     out: list[LocalConstraint] = []
     for s in domain.statements:
+        if s.role == Role.CONCURRENCY and s.rule is not None:
+            check_step_count(s, domain, frame, where)
         if s.role != Role.CONSTRAINT or s.rule is None:
             continue
         rule = _on_one_state(s, domain, frame, stages, where)
@@ -53,11 +56,15 @@ def _on_one_state(
     actions of a step: none beside the macro's own)."""
     assert s.rule is not None
     times: set[Term] = set()
+    acts: list[Atom] = []
     for a, _ in atoms_of(s.rule):
         if domain.action(a.pred) is not None or _action_level(a, domain):
-            return None
-        if a.args and stages.model.state_atom(Atom(a.pred, a.args[:-1], a.neg)):
+            acts.append(a)
+        elif a.args and stages.model.state_atom(Atom(a.pred, a.args[:-1], a.neg)):
             times.add(a.args[-1])
+    if acts:
+        check_step_constraint(s, domain, acts, times, frame, where)
+        return None
     if not times:
         return None
     (t, *more) = times
