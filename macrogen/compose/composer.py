@@ -24,6 +24,7 @@ from macrogen.compose.checks import (
 from macrogen.compose.effects import Effects
 from macrogen.compose.flatten import flatten
 from macrogen.compose.macro import Composition, Frame
+from macrogen.compose.param_domains import param_domains
 from macrogen.compose.preconditions import Preconditions
 from macrogen.compose.registry import registry
 from macrogen.compose.regression import Disequalities, Regression
@@ -87,10 +88,12 @@ def compose(
     check_consistent(spec, found.pre, found.pre_neg)
     check_static(spec, found.static + found.extra)
     adds, conditional, deletes = Effects(stages, diseq, spec.location).compose(steps)
+    conds = [*found.static, *found.extra]
+    conds += param_domains(domain, frame, conds, found.pre, found.constraints, spec.location)
     schema = ActionSchema(
         name=spec.name,
         params=frame.params,
-        static=tuple(dedup(found.static + found.extra)),
+        static=tuple(dedup(conds)),
         pre=tuple(found.pre),
         pre_neg=tuple(found.pre_neg),
         add=tuple(adds),
