@@ -621,3 +621,104 @@ def test_a_macro_without_parameters_plans_and_maps_back(
     capsys.readouterr()
     code = main(["check", str(base), str(out), "--instances", str(inst), "--spec", str(spec)])
     assert code in (0, 4) and "NOT EQUIVALENT" not in capsys.readouterr().out
+
+
+BOUNDED_COUNTER = """:- inc(T), val(V,T), not num(V+1).
+#const h=1.
+time(0..h).
+num(0..6).
+{ inc(T) ; dbl(T) } 1 :- time(T), T < h.
+val(V+1,T+1) :- inc(T), val(V,T).
+val(2*V,T+1) :- dbl(T), val(V,T).
+val(V,T+1) :- val(V,T), time(T), T < h, not inc(T), not dbl(T).
+:- goal(G), not val(G,h).
+"""
+
+
+def _models(text: str, facts: str) -> int:
+    ctl = clingo.Control(["0"])
+    ctl.add("base", [], text + facts)
+    ctl.ground([("base", [])])
+    count = 0
+    with ctl.solve(yield_=True) as handle:
+        for _ in handle:
+            count += 1
+    return count
+
+
+@pytest.mark.parametrize(("start", "goal", "plans"), [(4, 6, 1), (5, 7, 0), (3, 5, 1)])
+def test_a_bound_on_an_arithmetic_static_holds_inside_the_macro(
+    start: int, goal: int, plans: int
+) -> None:
+    """Found by a probe: `not num(V+1)` was read as a second time variable, the constraint
+    left out of inc's schema and of every macro, and `check` then proved the macro
+    encoding, in which inc2 steps past the bound. Oracle: clingo on the written encoding."""
+    domain = read_domain_text(BOUNDED_COUNTER, "base.lp")
+    (inc,) = [a for a in domain.actions if a.name == "inc"]
+    assert any("num(V+1)" in str(c) for c in inc.constraints)
+    comp = _compose(domain, "macro inc2 = inc ; inc.\n")
+    text = emit(domain, comp, sources={"base.lp": BOUNDED_COUNTER})
+    facts = f"val({start},0). goal({goal}).\n:- inc(T). :- dbl(T).\n"  # the macro alone
+    assert _models(text, facts) == plans
+
+
+def test_a_constraint_over_the_actions_of_two_steps_is_refused_not_dropped() -> None:
+    """`:- inc(T), inc(T+1).` forbids inc2 = inc ; inc; the macro encoding cannot say so (its
+    atom is one step), so compose refuses where it used to write inc2 without it."""
+    text = BOUNDED_COUNTER.replace("#const h=1.", "#const h=1.\n:- inc(T), inc(T+1).")
+    domain = read_domain_text(text, "base.lp")
+    with pytest.raises(CompositionError, match=r"base\.lp:3:1 relates the actions of several"):
+        _compose(domain, "macro inc2 = inc ; inc.\n")
+    count = text.replace(":- inc(T), inc(T+1).", ":- #count{ T : inc(T) } > 2.")
+    with pytest.raises(CompositionError, match="counts the actions of every step"):
+        _compose(read_domain_text(count, "base.lp"), "macro inc2 = inc ; inc.\n")
+    # "something happened at T-1" holds inside a macro whose every step registers it...
+    gap = text.replace(
+        ":- inc(T), inc(T+1).",
+        "did(T) :- inc(T).\ndid(T) :- dbl(T).\n:- inc(T), T > 0, not did(T-1).",
+    )
+    assert _compose(read_domain_text(gap, "base.lp"), "macro inc2 = inc ; inc.\n")
+    # ... but not what only some actions register: dbl only right after an inc
+    after = gap.replace("did(T) :- dbl(T).\n", "").replace(":- inc(T), T > 0", ":- dbl(T), T > 0")
+    with pytest.raises(CompositionError, match="relates the actions of several steps"):
+        _compose(read_domain_text(after, "base.lp"), "macro dd = dbl ; dbl.\n")
+
+
+SOKOBAN_1D = """#const h=3.
+time(0..h).
+cell(0..5).
+adj(X,Y,r) :- cell(X), cell(Y), Y = X+1.
+adj(X,Y,l) :- cell(X), cell(Y), Y = X-1.
+{ walk(D,T) : adj(X,Y,D), robot(X,T), not box(Y,T) ;
+  push(D,T) : adj(X,Y,D), adj(Y,Z,D), robot(X,T), box(Y,T), not box(Z,T) } 1 :- time(T), T < h.
+dest(Y,T) :- walk(D,T), robot(X,T), adj(X,Y,D).
+dest(Y,T) :- push(D,T), robot(X,T), adj(X,Y,D).
+moved(T) :- walk(_,T).
+moved(T) :- push(_,T).
+robot(Y,T+1) :- dest(Y,T).
+robot(X,T+1) :- robot(X,T), time(T), T < h, not moved(T).
+boxmoved(Y,T) :- push(D,T), robot(X,T), adj(X,Y,D).
+box(Z,T+1) :- push(D,T), robot(X,T), adj(X,Y,D), adj(Y,Z,D).
+box(X,T+1) :- box(X,T), time(T), T < h, not boxmoved(X,T).
+:- goalbox(X), not box(X,h).
+"""
+
+
+def test_a_parameter_of_a_later_step_gets_a_domain_in_the_choice_rule() -> None:
+    """Found by a probe: push2 = push ; push wrote `{ push2(D,D2,T) } :- ...` with D2 read
+    only by step 2's conditions on the intermediate state (a constraint), an unsafe rule
+    that clingo refuses; D2 now ranges over adj(_,_,D2). Oracle: clingo on the written
+    encoding, with the simple actions off, finds the two pushes exactly."""
+    domain = read_domain_text(SOKOBAN_1D, "sok.lp")
+    (comp,) = _compose(domain, "macro push2 = push ; push.\n")
+    assert "adj(_,_,D2)" in strs(comp.macro.schema.static)
+    text = emit(domain, [comp], sources={"sok.lp": SOKOBAN_1D})
+    facts = "robot(1,0). box(2,0). goalbox(4).\n:- walk(D,T). :- push(D,T).\n"
+    ctl = clingo.Control(["0", "-c", "h=1"])
+    ctl.add("base", [], text + facts)
+    ctl.ground([("base", [])])
+    found: list[list[str]] = []
+    with ctl.solve(yield_=True) as handle:
+        for m in handle:
+            found.append(sorted(str(s) for s in m.symbols(atoms=True) if s.name == "push2"))
+    assert found == [["push2(r,r,0)"]]
