@@ -614,6 +614,9 @@ class Domain:
     # the files of ``files`` that another one includes: clingo reads them through the
     # include, so a program is loaded from the others (loaded twice, a #const clashes)
     included: tuple[str, ...] = ()
+    # the program part each file of ``included`` is read in (``#program step(t).``): its
+    # includer's where the #include stands, whose own text goes on in the base part
+    include_parts: tuple[tuple[str, str], ...] = ()
 
     def action(self, name: str) -> ActionSchema | None:
         for a in self.actions:

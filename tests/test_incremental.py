@@ -124,3 +124,51 @@ def test_what_cannot_be_placed_is_refused(rule: str, message: str) -> None:
     with pytest.raises(ClassificationError) as err:
         derive(text)
     assert message in str(err.value)
+
+
+HANOI_MAIN = """#include <incmode>.
+#program base.
+#include "towers.lp".
+on(D,P,0) :- init_on(D,P).
+#program step(t).
+1 { move(D,P,t) : disk(D), peg(P) } 1.
+#include "inertia.lp".
+#program step(t).
+on(D,P,t) :- move(D,P,t).
+:- move(D,P,t), on(E,P,t-1), E < D.
+:- move(D,P,t), on(E,Q,t-1), on(D,Q,t-1), E < D.
+:- move(D,P,t), on(D,P,t-1).
+#program check(t).
+:- query(t), goal_on(D,P), not on(D,P,t).
+"""
+HANOI_INERTIA = "moved(D,t) :- move(D,_,t).\non(D,P,t) :- on(D,P,t-1), not moved(D,t).\n"
+HANOI_TOWERS = "peg(a;b;c). disk(1..3).\ninit_on(D,a) :- disk(D).\ngoal_on(D,c) :- disk(D).\n"
+
+
+def test_included_files_are_written_in_the_part_of_their_include(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: the macro encoding wrote an included file after the includer's
+    last part (`#program check(t).`), so an instance included in base was read in check.
+    clingo reads an included file in the part of its #include and goes on in base."""
+    from macrogen.cli import main
+
+    (tmp_path / "hanoi.lp").write_text(HANOI_MAIN)
+    (tmp_path / "inertia.lp").write_text(HANOI_INERTIA)
+    (tmp_path / "towers.lp").write_text(HANOI_TOWERS)
+    (tmp_path / "m.macros").write_text("macro tower2(P,Q) = move(1,P) ; move(2,Q) ; move(1,Q).\n")
+    empty = tmp_path / "empty.lp"
+    empty.write_text("")
+    out = tmp_path / "out.lp"
+    enc = str(tmp_path / "hanoi.lp")
+    assert main(["compose", enc, str(tmp_path / "m.macros"), "--out", str(out)]) == 0
+    text = out.read_text()
+    for name, part in (("inertia.lp", "#program step(t)."), ("towers.lp", "#program base.")):
+        section = text.split(f"% ---- {tmp_path / name}\n", 1)[1]
+        assert section.startswith(part + "\n"), section[:80]
+    capsys.readouterr()
+    assert main(["plan", enc, str(empty)]) == 0
+    assert "optimal plan of 7 steps" in capsys.readouterr().out
+    assert main(["plan", str(out), str(empty)]) == 0
+    result = capsys.readouterr().out
+    assert "optimal plan of 3 steps" in result and "tower2" in result, result

@@ -50,6 +50,7 @@ __all__ = [
     "SourceStatement",
     "Unsupported",
     "file_includes",
+    "include_path",
     "location_of",
     "parse_program",
     "parse_sources",
@@ -146,6 +147,8 @@ class Parsed:
     files: list[str] = field(default_factory=list)  # every file read, included ones too
     includes: list[tuple[str, SourceLocation, str]] = field(default_factory=list)  # by, where, file
     incmode: SourceLocation | None = None  # where `#include <incmode>.` stands, if it does
+    # the program part each included file is read in: its includer's at the #include
+    include_parts: dict[str, tuple[str, tuple[str, ...]]] = field(default_factory=dict)
 
     @property
     def given(self) -> list[str]:
@@ -253,8 +256,7 @@ def _include(
         if parsed.incmode is None:
             parsed.incmode = inc.location
         return part
-    base = os.path.dirname(includer) if os.path.isfile(includer) else ""
-    path = os.path.normpath(os.path.join(base, inc.target))
+    path = include_path(includer, inc.target)
     if path in stack or path == includer:
         return ("base", ())
     try:
@@ -265,6 +267,7 @@ def _include(
             inc.location,
         ) from None
     parsed.includes.append((includer, inc.location, path))
+    parsed.include_parts.setdefault(path, part)
     _read_source(path, text, parsed, seen, part, [*stack, includer])
     return ("base", ())
 
@@ -326,10 +329,22 @@ def _lex(name: str, text: str) -> list[_Include]:
     return found
 
 
-def file_includes(name: str, text: str) -> list[tuple[int, int]]:
+def file_includes(name: str, text: str) -> list[tuple[int, int, str]]:
     """The spans (start, end) of the ``#include "file".`` directives of a program text,
-    outside comments and strings (``#include <incmode>.`` is not one: clingo supplies it)."""
-    return [(inc.start, inc.end) for inc in _lex(name, text) if not inc.system]
+    outside comments and strings (``#include <incmode>.`` is not one: clingo supplies it),
+    each with the path of the file it reads (as :func:`include_path` makes it)."""
+    return [
+        (inc.start, inc.end, include_path(name, inc.target))
+        for inc in _lex(name, text)
+        if not inc.system
+    ]
+
+
+def include_path(includer: str, target: str) -> str:
+    """The file that ``#include "target".`` in ``includer`` reads: relative to the
+    including file (to the working directory for a text that is not a file)."""
+    base = os.path.dirname(includer) if os.path.isfile(includer) else ""
+    return os.path.normpath(os.path.join(base, target))
 
 
 def _comment_end(text: str, i: int) -> int:

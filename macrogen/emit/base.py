@@ -31,6 +31,8 @@ from macrogen.model import (
 
 __all__ = ["extend_concurrency", "rewrite_base"]
 
+_BASE = "#program base."
+
 
 def rewrite_base(target: Target, deletes: Deletes, texts: dict[str, str], only: bool) -> str:
     d = target.d
@@ -38,6 +40,9 @@ def rewrite_base(target: Target, deletes: Deletes, texts: dict[str, str], only: 
     for i, s in enumerate(d.statements):
         by_file.setdefault(s.location.file, []).append((i, s))
     out: list[str] = []
+    parts = dict(d.include_parts)
+    # a program in parts: each file written out below goes in the part of its #include
+    in_parts = any("#program" in t for t in texts.values())
     for f in d.files:
         text = texts[f]
         edits: list[tuple[int, int, str]] = []
@@ -49,12 +54,16 @@ def rewrite_base(target: Target, deletes: Deletes, texts: dict[str, str], only: 
             edits.append((start, start + len(s.text), new))
         # the included files are written out below, rewritten like the others: their
         # `#include` would read them a second time (their `#const` twice: an error)
-        for start, end in file_includes(f, text):
-            edits.append((start, end, f"% {text[start:end]} (written out below)"))
+        for start, end, path in file_includes(f, text):
+            # clingo goes on in the base part after an #include (macrogen's reader too)
+            after = f"\n{_BASE}" if parts.get(path, _BASE) != _BASE else ""
+            edits.append((start, end, f"% {text[start:end]} (written out below){after}"))
         for start, end, new in sorted(edits, reverse=True):
             text = text[:start] + new + text[end:]
         if len(d.files) > 1:
             out.append(f"% ---- {f}\n")
+        if in_parts and f in parts:
+            out.append(f"{parts[f]}\n")
         out.append(text if text.endswith("\n") else text + "\n")
     if only:
         out.append(

@@ -169,6 +169,9 @@ def _domain(rd: Reading, actions: list[ActionSchema], convention: Convention) ->
     return Domain(
         files=tuple(rd.files),
         included=tuple(f for _, _, f in rd.parsed.includes),
+        include_parts=tuple(
+            (f, _program_directive(part)) for f, part in rd.parsed.include_parts.items()
+        ),
         actions=tuple(actions),
         fluents=tuple(Signature(n, a) for n, a in sorted(rd.fluents)),
         statics=tuple(Signature(n, a) for n, a in sorted(_statics(rd))),
@@ -190,3 +193,8 @@ def _reads(rule: Rule | None) -> tuple[Signature, ...]:
     if rule is None:
         return ()
     return tuple(sorted({a.signature for a, in_head in atoms_of(rule) if not in_head}))
+
+
+def _program_directive(part: tuple[str, tuple[str, ...]]) -> str:
+    name, params = part
+    return f"#program {name}({','.join(params)})." if params else f"#program {name}."

@@ -28,6 +28,7 @@ def without_statements(parsed: Parsed) -> Parsed:
         files=parsed.files,
         includes=parsed.includes,
         incmode=parsed.incmode,
+        include_parts=parsed.include_parts,
     )
 
 
