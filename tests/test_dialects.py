@@ -27,6 +27,7 @@ from macrogen.parse import load_domain, read_domain_text
 from macrogen.pipeline import compile_macros
 from macrogen.plan import load_program, plan
 from macrogen.plan.program import internal_text
+from macrogen.plan.result import action_text
 from macrogen.walk import subst_term
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -789,8 +790,9 @@ _LEAVES = st.one_of(
 )
 _TERMS = st.recursive(
     _LEAVES,
-    lambda inner: st.builds(
-        lambda n, a: Fn(n, tuple(a)), _NAMES, st.lists(inner, min_size=1, max_size=3)
+    lambda inner: st.one_of(
+        st.builds(lambda n, a: Fn(n, tuple(a)), _NAMES, st.lists(inner, min_size=1, max_size=3)),
+        st.lists(inner, min_size=2, max_size=3).map(lambda a: Fn("", tuple(a))),  # (1,0)
     ),
     max_leaves=6,
 )
@@ -1130,3 +1132,38 @@ def test_parse_prints_one_schema_per_case_of_a_reified_action(
     # an action with no cases keeps the JSON it had: no "cases" key
     assert main(["parse", GRIPPER, "--json"]) == 0
     assert all("cases" not in a for a in json.loads(capsys.readouterr().out)["actions"])
+
+
+GRID_TUPLES = """#const horizon=2.
+time(1..horizon).
+dir((1,0);(-1,0);(0,1);(0,-1)).
+position(R,C,0) :- init(R,C).
+{ occurs(object(robot,R),action(move,D),T) : dir(D) } 1 :- robot(R), time(T).
+position(R,(X+DX,Y+DY),T) :- occurs(object(robot,R),action(move,(DX,DY)),T),
+    position(R,(X,Y),T-1).
+:- occurs(object(robot,R),action(move,(DX,DY)),T), position(R,(X,Y),T-1),
+    not node((X+DX,Y+DY)).
+moved(R,T) :- occurs(object(robot,R),action(move,_),T).
+position(R,C,T) :- position(R,C,T-1), not moved(R,T), time(T).
+:- goal(R,C), not position(R,C,horizon).
+"""
+
+
+def test_a_macro_names_tuple_arguments_as_asprilo_writes_them(tmp_path: Path) -> None:
+    """Found by a probe: `action(move,(0,1))` was a syntax error in the macro language, so
+    no macro over one move of asprilo's could be written."""
+    enc, inst = tmp_path / "grid.lp", tmp_path / "inst.lp"
+    enc.write_text(GRID_TUPLES)
+    inst.write_text("node((1..3,1..3)).\nrobot(1).\ninit(1,(1,1)).\ngoal(1,(1,3)).\n")
+    spec = tmp_path / "up.macros"
+    up = "occurs(object(robot,R),action(move,(0,1)))"
+    spec.write_text(f"macro up2(R) = {up} ; {up}.\n")
+    out = tmp_path / "up.lp"
+    out.write_text(compile_macros(str(enc), str(spec)).text())
+    base, macro = plan(str(enc), str(inst)), plan(str(out), str(inst))
+    assert base.solved and base.length == _clingo_optimum(str(enc), str(inst)) == 2
+    assert macro.solved and macro.length == 1 and macro.stats["expansion_replayed"] is True
+    assert [action_text(*s) for s in macro.expanded] == [
+        "occurs(object(robot,1),action(move,(0,1)))",
+        "occurs(object(robot,1),action(move,(0,1)))",
+    ]

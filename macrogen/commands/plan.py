@@ -468,7 +468,8 @@ def render(result: Plan) -> str:
     kind = "optimal plan" if result.optimal else "plan"
     if result.optimal and s.get("satisficing"):
         kind = "optimal plan (proven: its length is the lower bound)"
-    lines = [f"{kind} of {result.length} steps: {timing}"]
+    steps = "step" if result.length == 1 else "steps"
+    lines = [f"{kind} of {result.length} {steps}: {timing}"]
     if result.lower_bound is not None:
         lines[0] += f", lower bound {result.lower_bound}"
     if result.gap is not None:

@@ -152,6 +152,9 @@ class _ToSpec(Transformer[Token, Any]):
     def function(self, items: list[Any]) -> Term:
         return Fn(str(items[0]), tuple(items[1:]))
 
+    def tuple(self, items: list[Any]) -> Term:
+        return Fn("", tuple(items))
+
     def string(self, items: list[Token]) -> Term:
         return Str(str(items[0])[1:-1].encode().decode("unicode_escape"))
 
