@@ -722,3 +722,39 @@ def test_a_parameter_of_a_later_step_gets_a_domain_in_the_choice_rule() -> None:
         for m in handle:
             found.append(sorted(str(s) for s in m.symbols(atoms=True) if s.name == "push2"))
     assert found == [["push2(r,r,0)"]]
+
+
+PARTY = """#const h=1.
+time(0..h).
+{ on(L,T) } :- lamp(L), time(T), T < h, not lit(L,T).
+{ off(L,T) } :- lamp(L), time(T), T < h, lit(L,T).
+{ party(T) } :- time(T), T < h, allon(T), not partied(T).
+allon(T) :- time(T), lit(L,T) : lamp(L).
+lit(L,T+1) :- on(L,T).
+lit(L,T+1) :- lit(L,T), time(T), T < h, not off(L,T).
+partied(T+1) :- party(T).
+partied(T+1) :- partied(T), time(T), T < h.
+:- time(T), #count{ L : on(L,T); L : off(L,T); 0 : party(T) } > 1.
+:- not partied(h).
+"""
+
+
+@pytest.mark.parametrize(
+    ("spec", "lit", "plans"),
+    [
+        ("macro onparty = on ; party.", "lit(1,0).", 1),
+        ("macro offparty = off ; party.", "lit(1,0). lit(2,0).", 0),
+    ],
+)
+def test_a_derived_predicate_with_a_conditional_literal_is_read_at_the_inner_state(
+    spec: str, lit: str, plans: int
+) -> None:
+    """Found by a probe: `allon(T) :- lit(L,T) : lamp(L).` was copied to the state between
+    the macro's steps with its conditional literal still reading the first state, so
+    off ; party applied (the plan's expansion did not replay) and on ; party never did.
+    Oracle: clingo on the written encoding, the macro alone in one step."""
+    domain = read_domain_text(PARTY, "party.lp")
+    comp = _compose(domain, spec + "\n")
+    text = emit(domain, comp, sources={"party.lp": PARTY})
+    facts = f"lamp(1..2). {lit}\n:- on(L,T). :- off(L,T). :- party(T).\n"
+    assert _models(text, facts) == plans

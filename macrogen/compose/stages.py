@@ -147,8 +147,7 @@ class Stages:
                 continue
             if isinstance(lit, Cmp) and TIME.name in set(lit.vars()):
                 continue  # the time bound
-            if isinstance(lit, Lit) and self.model.timed_state(lit.atom):
-                body.append(Lit(self.atom(untimed(lit.atom), k), lit.sign))
-            else:
-                body.append(lit)
+            # state atoms inside a conditional literal or an aggregate are read at k too
+            # (`allon(T) :- lit(L,T) : lamp(L).` after a step that turns a lamp off)
+            body.append(self.rule_lit_at(lit, k))
         self.frame.write(Rule(head, tuple(body)))
