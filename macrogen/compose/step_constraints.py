@@ -48,6 +48,7 @@ def check_step_constraint(
     assert s.rule is not None
     steps = {a.args[-1] if a.args else None for a in acts} | times
     if len(steps) == 1 and all(isinstance(t, Var) for t in steps):
+        _read_as_global(s, domain, acts, times, frame, where)
         return  # the actions of one step: the macro is one of them
     if not times and _something_happens(s.rule, {str(a) for a in acts}, domain, frame):
         return
@@ -58,6 +59,28 @@ def check_step_constraint(
         "encoding, so it cannot carry it",
         where,
     )
+
+
+def _read_as_global(
+    s: Statement,
+    domain: Domain,
+    acts: list[Atom],
+    times: set[Term],
+    frame: Frame,
+    where: SourceLocation,
+) -> None:
+    """One action of the macro and the state of its step: the reader makes that a local
+    constraint of the action; left global, its reading failed somewhere, and the macro
+    would lose it."""
+    names = {a.pred for a in acts if domain.action(a.pred) is not None}
+    own = {b.action.name for b in frame.steps}
+    if times and len(acts) == 1 and names & own:
+        raise CompositionError(
+            f"macro '{frame.name}': the constraint at {s.location} reads {acts[0]} and the "
+            "state, but was not read as a condition of the action, so the macro cannot "
+            "carry it",
+            where,
+        )
 
 
 def check_step_count(s: Statement, domain: Domain, frame: Frame, where: SourceLocation) -> None:
