@@ -48,7 +48,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "(--memory-limit), 5 a plan that does not replay on the encoding as written.",
     )
     p.add_argument("encoding", help="the encoding (one-shot or multi-shot)")
-    p.add_argument("instance", nargs="+", help="the instance file(s)")
+    p.add_argument(
+        "instance", nargs="*", help="the instance file(s) (none: the encoding holds it all)"
+    )
     p.add_argument(
         "--add",
         action="append",
@@ -476,6 +478,13 @@ def render(result: Plan) -> str:
         lines[0] += f", gap {100 * result.gap:.1f}%"
     lines[0] += f", start {s['start_horizon']}"
     lines.extend(step_lines(result))
+    if any(st.expands_to is not None for st in result.steps) and not s.get("expansion_replayed"):
+        # a macros-only encoding has no choice rules for the simple actions to replay on
+        notes += (
+            "note: the expansion into simple actions was not replayed (this encoding cannot "
+            "choose them); `macrogen validate --plan` on the base, or `macrogen check`, "
+            "shows whether it holds\n"
+        )
     return head + "\n".join(lines) + "\n" + notes
 
 
