@@ -388,13 +388,14 @@ def test_a_domain_counted_with_minus_one_is_not_taken_for_time(
     """Rings counted with `R-1` beside `ring(1..2)`, the steps from a fact `steps(3)` (the
     Potassco guide's way with Hanoi): the rings were read as the time steps, and the three
     moves of two rings came out as an "optimal plan of 2 steps". Time read two ways is
-    refused, with the predicate whose time argument disagrees."""
+    refused, with the predicate whose time argument disagrees, or (time found from the
+    sure marks first) the two conventions it makes, with ring/1 named as the steps."""
     enc, inst = tmp_path / "rings.lp", tmp_path / "two.lp"
     enc.write_text(_RINGS)
     inst.write_text("rod(l;m;r).\nring(1..2).\nstart(1..2,l).\ntarget(1..2,r).\nsteps(3).\n")
     assert main(["plan", str(enc), str(inst)]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") <= 1 and "cannot read the time steps consistently" in err
+    assert err.count("\n") <= 1 and "ring/1 taken for the time steps" in err
     assert f"{enc}:" in err
 
 
@@ -638,3 +639,22 @@ def test_an_encoding_that_asks_for_the_last_step_is_solved_in_restart_mode(
     assert first.startswith(f"restart mode, not incremental: {enc}:")
     assert "asks whether a later time step exists" in first
     assert second.startswith(f"optimal plan of {_clingo_least_horizon(text, 'n')} steps")
+
+
+def test_an_encoding_that_holds_its_instance_plans_alone(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A probe had to pass an empty instance file: `plan` took one or more. Oracle: the
+    counter 1 -> 2 -> 3 needs two increments."""
+    from macrogen.cli import main
+
+    enc = tmp_path / "all.lp"
+    enc.write_text(
+        "#const horizon=3.\ntime(0..horizon).\nval(1,0).\n"
+        "{ inc(T) } :- time(T), T < horizon.\n"
+        "val(V+1,T+1) :- inc(T), val(V,T).\n"
+        "val(V,T+1) :- val(V,T), time(T), T < horizon, not inc(T).\n"
+        ":- not val(3,horizon).\n"
+    )
+    assert main(["plan", str(enc)]) == 0
+    assert "optimal plan of 2 steps" in capsys.readouterr().out

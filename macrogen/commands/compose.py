@@ -23,7 +23,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     p.add_argument("base", nargs="+", help="the base encoding (several files: one program)")
     p.add_argument("spec", help="the macro specification")
-    p.add_argument("--out", required=True, metavar="OUT.lp", help="where to write the encoding")
+    p.add_argument(
+        "-o", "--out", required=True, metavar="OUT.lp", help="where to write the encoding"
+    )
     p.add_argument("--only-macros", action="store_true", help="drop the simple actions")
     p.add_argument("--incremental", action="store_true", help="clingo's multi-shot form")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")

@@ -57,7 +57,9 @@ def register(subparsers: Any) -> None:
         help="instances per class (links, angles) (default 10)",
     )
     parser.add_argument("--seed", type=_seed, default=0, help="the random seed (default 0)")
-    parser.add_argument("--out", required=True, type=Path, metavar="DIR", help="where to write")
+    parser.add_argument(
+        "-o", "--out", required=True, type=Path, metavar="DIR", help="where to write"
+    )
     parser.set_defaults(run=run)
 
 

@@ -25,7 +25,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("encoding", help="the encoding the plan is of")
     p.add_argument("instance", nargs="+", help="the instance file(s)")
     p.add_argument("--plan", required=True, metavar="PLAN", help="the plan to map")
-    p.add_argument("--out", required=True, metavar="OUT", help="where to write the other form")
+    p.add_argument(
+        "-o", "--out", required=True, metavar="OUT", help="where to write the other form"
+    )
     p.add_argument(
         "--expand",
         action="store_true",

@@ -25,7 +25,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("instance", help="the instance file")
     p.add_argument("--plan", metavar="PLAN", help="the plan to draw, step by step")
-    p.add_argument("--out", required=True, metavar="FILE", help="FILE.svg, FILE.png or FILE.gif")
+    p.add_argument(
+        "-o", "--out", required=True, metavar="FILE", help="FILE.svg, FILE.png or FILE.gif"
+    )
     p.set_defaults(run=run)
 
 

@@ -163,7 +163,7 @@ def _selection_options(p: argparse.ArgumentParser) -> None:
 
 def _output_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="a JSON list of suggestions, best first")
-    p.add_argument("--out", metavar="FILE", help="write the specification (or JSON) here")
+    p.add_argument("-o", "--out", metavar="FILE", help="write the specification (or JSON) here")
     p.add_argument(
         "--verbose",
         action="store_true",

@@ -69,10 +69,13 @@ def detect(parsed: Parsed, tm: TimeModel) -> int:
     strong = votes.strong
     if strong[0] and strong[1]:
         a, b = strong[1][0], strong[0][0]
+        # when the steps were read from the wrong predicate (rings beside ring(1..2)), the
+        # two conventions are a symptom of it: say which one was taken
+        taken = f", with {tm.time_pred}/1 taken for the time steps" if tm.time_pred else ""
         raise ClassificationError(
             "this rule reads the state one step before the action (the action at t reads "
             f"t-1), but the rule at {b} reads it at the action's own step (the action at T "
-            "reads T): an encoding writes one convention",
+            f"reads T){taken}: an encoding writes one convention",
             a,
         )
     if strong[1]:
