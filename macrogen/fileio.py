@@ -12,13 +12,14 @@ from __future__ import annotations
 import contextlib
 import os
 import signal
+import stat
 import tempfile
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
-from macrogen.errors import InputError, SourceLocation
+from macrogen.errors import InputError, MacrogenError, SourceLocation
 from macrogen.processes import at_hard_stop
 
 __all__ = [
@@ -68,7 +69,7 @@ def refuse_overwriting(outputs: Iterable[Named], inputs: Iterable[Named]) -> Non
     inputs is given as the files in it that the command reads, see :func:`files_under`);
     inputs that do not exist are compared by path only (the command refuses them itself).
     """
-    ins = [(n, _resolved(n.path), _identity(n.path)) for n in inputs]
+    ins = [(n, _resolved(n.path), _identity(n.path)) for n in _with_includes(inputs)]
     seen: list[tuple[Named, Path, tuple[int, int] | None]] = []
     for out in outputs:
         where = SourceLocation(str(out.path))
@@ -86,6 +87,40 @@ def refuse_overwriting(outputs: Iterable[Named], inputs: Iterable[Named]) -> Non
                     f"two outputs are one file: {out.role} and {other.role} ({other.path})", where
                 )
         seen.append((out, resolved, identity))
+
+
+def _with_includes(inputs: Iterable[Named]) -> list[Named]:
+    """``inputs`` and the files their ``#include "file".`` directives read, to any depth:
+    clingo reads those too, so an output must not replace one either."""
+    out = list(inputs)
+    seen = {_resolved(n.path) for n in out}
+    todo = list(out)
+    while todo:
+        n = todo.pop()
+        for path in _included(n.path):
+            if _resolved(path) not in seen:
+                seen.add(_resolved(path))
+                included = Named(f"a file that {n.path} includes", path)
+                out.append(included)
+                todo.append(included)
+    return out
+
+
+def _included(path: Path) -> list[Path]:
+    """The files ``path`` includes; none for a file that cannot be read as a program (the
+    command says what is wrong with it when it reads it)."""
+    try:
+        text = path.read_text(encoding="utf-8") if path.is_file() else ""
+    except (OSError, UnicodeDecodeError):
+        return []
+    if "#include" not in text:
+        return []
+    from macrogen.asp.parsing import file_includes  # the program lexer (clingo's edge)
+
+    try:
+        return [Path(p) for _, _, p in file_includes(str(path), text)]
+    except MacrogenError:
+        return []
 
 
 def files_under(
@@ -149,10 +184,8 @@ def atomic_output(path: str | os.PathLike[str], binary: bool = False) -> Iterato
     The content goes to a temporary file in the same directory, which then replaces ``path``
     with the mode a plain ``open()`` would give it.
     """
-    p = Path(path)
+    p = _writable(Path(path))
     directory = p.parent if str(p.parent) else Path(".")
-    if p.is_dir():
-        raise InputError("is a directory: give a file to write", _loc(p))
     if not directory.is_dir():
         raise InputError("the output directory does not exist", _loc(directory))
     # Ctrl-C and SIGTERM raise exceptions (see macrogen.processes): held back while the
@@ -177,6 +210,31 @@ def atomic_output(path: str | os.PathLike[str], binary: bool = False) -> Iterato
         raise
     finally:
         _LIVE.discard(tmp or "")
+
+
+def _writable(p: Path) -> Path:
+    """The file to replace for output ``p``: its target when it is a symbolic link (the link
+    stays a link). A directory, a device, a pipe or a read-only file is refused: replacing
+    it with a regular file would destroy what it is."""
+    given = p
+    if p.is_symlink():
+        p = _resolved(p)
+    try:
+        st = given.stat()  # through a link: what it points to
+    except FileNotFoundError:
+        return p
+    except OSError as exc:
+        raise InputError(f"cannot write here: {exc.strerror}", _loc(given)) from None
+    if stat.S_ISDIR(st.st_mode):
+        raise InputError("is a directory: give a file to write", _loc(given))
+    if not stat.S_ISREG(st.st_mode):
+        raise InputError(
+            "is not a regular file (a device, a pipe or a socket): give a file to write",
+            _loc(given),
+        )
+    if not st.st_mode & 0o222:
+        raise InputError("is read-only: make it writable or give another path", _loc(given))
+    return p
 
 
 _LIVE: set[str] = set()  # temporary files being written, removed by a hard stop too
