@@ -13,6 +13,7 @@ import json
 import os
 import shlex
 import signal
+import socket
 import sqlite3
 import subprocess
 import sys
@@ -102,6 +103,10 @@ FAKE_PLANNER = textwrap.dedent(
         elif op == "nap":
             time.sleep(float(rest[0]))
             answer("solved", 0, int(rest[1]))
+        elif op == "edit":  # the instance edited while it runs
+            with open(instance, "a") as f:
+                f.write("% edited\\n")
+            answer("solved", 0, 1)
         elif op == "selftimeout":
             answer("timeout", 3)
         elif op == "late":
@@ -1037,3 +1042,72 @@ def test_bench_with_the_real_planner(tmp_path: Path) -> None:
         ("incremental", "2_4/a.lp"): ("solved", 1),
         ("incremental", "3_4/b.lp"): ("no_plan", None),
     }
+
+
+def test_a_zombie_holds_no_claim(tmp_path: Path) -> None:
+    """Found by a probe: a benchmark killed with -9 and not yet reaped by its parent still
+    answered signal 0, so a resumed benchmark left its pair to it and the pair was lost."""
+    db = tmp_path / "r.sqlite"
+    key = ("std", "h", "2_4/a.lp", "i", "restart", 5.0, "[]")
+    zombie = subprocess.Popen([sys.executable, "-c", "pass"])
+    try:
+        assert eventually(lambda: not alive(zombie.pid), 10.0)  # exited, never waited for
+        with Store.create_or_open(db) as first, Store.create_or_open(db) as second:
+            assert first.claim(key, stale_after=60)
+            sql = sqlite3.connect(db)
+            with sql:
+                sql.execute("UPDATE claims SET pid = ?", (zombie.pid,))
+            sql.close()
+            assert second.claim(key, stale_after=60)
+    finally:
+        zombie.wait()
+
+
+def test_a_pair_claimed_elsewhere_is_waited_for_and_taken_over(
+    tmp_path: Path, fake: list[str]
+) -> None:
+    """A benchmark does not end while another process holds a claim on one of its pairs:
+    it waits, and runs the pair itself once that process stops without storing it."""
+    specs, root = bench_setup(
+        tmp_path, {"2_4/a.lp": "%fake solve 1\n", "2_4/b.lp": "%fake solve 2\n"}
+    )
+    settings = Settings(10, 512, "restart", ())
+    encodings, instances = parse_encodings(specs[0].split(",")[:1]), discover_instances(root)
+    db = tmp_path / "r.sqlite"
+    with Store.create_or_open(db) as store:
+        run_benchmark(store, encodings, instances, settings, planner=fake)
+    holder = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(1.5)"])
+    sql = sqlite3.connect(db)
+    with sql:  # b's row gone, its pair claimed by a live process that will store nothing
+        row = sql.execute(
+            "SELECT encoding, encoding_hash, instance, instance_hash, mode, timeout_s, "
+            "planner_args FROM runs WHERE instance LIKE '%b.lp'"
+        ).fetchone()
+        sql.execute("DELETE FROM runs WHERE instance LIKE '%b.lp'")
+        sql.execute(
+            "INSERT INTO claims VALUES (?, ?, ?, ?, ?, ?, ?, 'x', ?, ?, 'other', 'now', ?)",
+            (*row, holder.pid, socket.gethostname(), time.time() + 600),
+        )
+    sql.close()
+    try:
+        with Store.create_or_open(db) as store:
+            summary = run_benchmark(store, encodings, instances, settings, planner=fake)
+            assert len(store.records()) == 2 and store.claims() == {}
+    finally:
+        holder.wait()
+    assert summary.skipped == 1 and summary.statuses == {"solved": 1}
+
+
+def test_a_pair_whose_file_changes_while_it_runs_is_not_stored(
+    tmp_path: Path, fake: list[str]
+) -> None:
+    """Found by a probe: the digests were taken when the benchmark began and each run read
+    the files when it ran, so a row could name files it did not plan on (and a later run on
+    the original files took it for done)."""
+    specs, root = bench_setup(tmp_path, {"2_4/a.lp": "%fake solve 1\n", "2_4/b.lp": "%fake edit\n"})
+    settings = Settings(10, 512, "restart", ())
+    encodings, instances = parse_encodings(specs[0].split(",")[:1]), discover_instances(root)
+    with Store.create_or_open(tmp_path / "r.sqlite") as store:
+        summary = run_benchmark(store, encodings, instances, settings, planner=fake)
+        assert [Path(r.instance).name for r in store.records()] == ["a.lp"]
+    assert summary.changed == 1 and "1 not stored: a file changed" in str(summary)

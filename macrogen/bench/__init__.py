@@ -13,6 +13,7 @@ run on one store at once: they share the pairs).
 
 from __future__ import annotations
 
+import time
 from collections import Counter
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -38,7 +39,9 @@ from macrogen.bench.tasks import (
     discover_instances,
     make_tasks,
     parse_encodings,
+    sha256_file,
 )
+from macrogen.errors import InputError
 
 __all__ = [
     "DEFAULT_PLANNER",
@@ -81,6 +84,7 @@ class BenchSummary:
     statuses: dict[str, int]
     elsewhere: int = 0
     first_error: Record | None = None
+    changed: int = 0  # not stored: a file of the pair changed after the benchmark began
 
     @property
     def ran(self) -> int:
@@ -89,7 +93,15 @@ class BenchSummary:
     def __str__(self) -> str:
         counts = ", ".join(f"{self.statuses.get(s, 0)} {s}" for s in STATUSES)
         other = f", {self.elsewhere} run by another process" if self.elsewhere else ""
-        return f"{self.pairs} pairs, {self.skipped} already stored{other}, {self.ran} run: {counts}"
+        changed = (
+            f"; {self.changed} not stored: a file changed during the benchmark (run it again)"
+            if self.changed
+            else ""
+        )
+        return (
+            f"{self.pairs} pairs, {self.skipped} already stored{other}, {self.ran} run: "
+            f"{counts}{changed}"
+        )
 
 
 def pending_tasks(
@@ -128,16 +140,25 @@ def run_benchmark(
     errors: list[Record] = []
     stale_after = settings.timeout + settings.grace + TERM_GRACE_S + CLAIM_MARGIN_S
 
+    deferred: list[Task] = []  # claimed by another process when their turn came
+
+    changed: set[RunKey] = set()
+
     def claim(task: Task) -> bool:
-        nonlocal elsewhere
+        if not _unchanged(task):
+            changed.add(task.key)  # hashed when the benchmark began: another pair now
+            return False
         row = stored.get(task.key)
         if store.claim(task.key, stale_after=stale_after, replaceable=row[1] if row else None):
             return True
-        elsewhere += 1
+        deferred.append(task)
         return False
 
     def keep(task: Task, result: RunResult) -> None:
         nonlocal elsewhere
+        if not _unchanged(task):
+            changed.add(task.key)  # edited while it ran: the row would name the old files
+            return
         record = record_for(task, result, env)
         if not store.put(record, replace=task.key in stored):
             elsewhere += 1  # stored meanwhile by another writer (a --collect): theirs is kept
@@ -153,6 +174,49 @@ def run_benchmark(
         run_tasks(
             todo, keep, jobs=jobs, planner=planner, progress=progress, skipped=skipped, claim=claim
         )
+        # a pair another process claimed is not done until it is stored: wait for it, or
+        # run it here when that process has stopped without storing it
+        elsewhere += _wait_for_others(store, deferred, stored, claim, keep, planner)
     finally:
         store.release_claims()
-    return BenchSummary(len(tasks), skipped, dict(statuses), elsewhere, next(iter(errors), None))
+    first_error = next(iter(errors), None)
+    return BenchSummary(len(tasks), skipped, dict(statuses), elsewhere, first_error, len(changed))
+
+
+def _unchanged(task: Task) -> bool:
+    """The files of ``task`` still have the digests it was made with."""
+    try:
+        now = tuple(sha256_file(p) for p in task.encoding.files)
+        instance = sha256_file(task.instance.path)
+    except InputError:
+        return False
+    return now == task.encoding.file_hashes and instance == task.instance.sha256
+
+
+_POLL_S = 0.5
+
+
+def _wait_for_others(
+    store: Store,
+    deferred: list[Task],
+    stored: dict[RunKey, tuple[str, int]],
+    claim: Callable[[Task], bool],
+    keep: Callable[[Task, RunResult], None],
+    planner: Sequence[str],
+) -> int:
+    """Wait until every pair of ``deferred`` is stored by the process that claimed it, or
+    taken over (its claim stale: that process died or overran) and run here. Returns how
+    many the others stored."""
+    theirs = 0
+    while deferred:
+        waiting, deferred[:] = list(deferred), []
+        now = store.stored()
+        for task in waiting:
+            fresh = now.get(task.key)
+            if fresh is not None and fresh != stored.get(task.key):
+                theirs += 1  # stored (or stored again, for --retry) by its claimant
+            elif claim(task):  # appends it to ``deferred`` again when still held
+                run_tasks([task], keep, jobs=1, planner=planner, progress=False)
+        if deferred:
+            time.sleep(_POLL_S)
+    return theirs

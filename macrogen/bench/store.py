@@ -284,13 +284,19 @@ def _stale(claim: Claim, now: float, host: str) -> bool:
 
 
 def _pid_alive(pid: int) -> bool:
+    """Whether process ``pid`` (on this host) still runs: a zombie, killed but not yet
+    reaped by its parent, has stopped and holds its claims no more."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
     except PermissionError:
         return True
-    return True
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return True  # no /proc: signal 0 is all there is to ask
+    return stat.rpartition(")")[2].split()[:1] != ["Z"]
 
 
 class Store:
