@@ -334,6 +334,31 @@ def test_plan_file_round_trip(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert again == first
 
 
+@pytest.mark.parametrize(
+    ("plan", "message"),
+    [
+        ('{"plan": [null]}', "step 1 of the plan is not a step"),
+        ('[{"step": 0}]', "step 1 of the plan is not a step"),
+        ('[{"action": "pick", "args": [99999999999999999999]}]', "32-bit"),
+        ('[{"action": "pick", "args": "b1"}]', "its args must be a list"),
+        ('[{"action": "pick", "args": [true]}]', "its args must be a list"),
+    ],
+)
+def test_a_malformed_json_step_is_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], plan: str, message: str
+) -> None:
+    """Found by a probe: a null step, a step without "action" and a number past clingo's
+    range were a TypeError, a KeyError and an OverflowError with their tracebacks."""
+    (tmp_path / "p.json").write_text(plan)
+    out = tmp_path / "p.pddl"
+    inst = str(DATA / "gripper-2.lp")
+    code, _, err = run(
+        capsys, "planfile", GRIPPER, inst, "--plan", str(tmp_path / "p.json"), "--out", str(out)
+    )
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+    assert not out.exists()
+
+
 def test_macro_plan_expanded_to_the_base_domain(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], generated: dict[str, str]
 ) -> None:

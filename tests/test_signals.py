@@ -255,3 +255,18 @@ def test_a_defect_in_a_child_is_one_line_with_its_own_status(
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("macrogen plan: internal error")
     assert err[0].endswith("KeyError: 'x'") and "Traceback" not in err[0]
+
+
+def test_an_interrupt_while_the_command_loads_is_one_line(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: Ctrl-C in the first tenths of a second (the command's modules
+    loading) printed a KeyboardInterrupt traceback."""
+    import macrogen.cli as cli
+
+    def loading(*_args: object, **_kw: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "build_parser", loading)
+    assert cli.main(["plan", "x.lp"]) == 130
+    assert capsys.readouterr().err == "macrogen: interrupted\n"

@@ -393,3 +393,25 @@ def test_plugins_are_found_by_the_instance_and_generic_layers_import_no_domain(
             a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names
         ]
         assert not [n for n in names if n.startswith("macrogen.domains")], module
+
+
+def test_a_macro_step_is_replayed_through_its_expansion_and_says_so(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: a step named anything, whose expansion held a whole valid plan,
+    passed as "valid plan of 1 step" with no word that its name was never checked."""
+    from macrogen.domains import articulated as A
+
+    ((_, inst),) = A.generate("extended", [3], [4], 1, 11)
+    path = tmp_path / "i.lp"
+    path.write_text(A.write_instance(inst))
+    saes = str(Path(__file__).resolve().parent.parent / "encodings/base/saes.lp")
+    assert main(["plan", saes, str(path), "--json"]) == 0
+    steps = json.loads(capsys.readouterr().out)["plan"]
+    inner = [{"action": s["action"], "args": s["args"]} for s in steps]
+    fake = [{"step": 0, "action": "anything", "args": [9], "expands_to": inner}]
+    plan_file = tmp_path / "p.json"
+    plan_file.write_text(json.dumps(fake))
+    assert main(["validate", str(path), "--plan", str(plan_file)]) == 0
+    out = capsys.readouterr().out
+    assert "valid plan of 1 step" in out and "name and arguments are not checked" in out

@@ -71,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
         if args.domain is not None:
             raise InputError("--domain is for a PDDL plan over a composed domain")
         actions = {name: arity - 1 for (name, arity) in program.actions}
-        steps = steps_of(read_plan_file(args.plan, actions).steps, program)
+        steps = steps_of(read_plan_file(args.plan, actions).steps, program, args.plan)
         replay_steps(program, steps, offset)
         write_atomic(args.out, pddl_plan_text(steps, export, expand=args.expand))
         sys.stdout.write(f"{len(steps)} steps replayed on {args.encoding}; wrote {args.out}\n")

@@ -88,7 +88,15 @@ def _json_plan(file: str, text: str) -> PlanFile:
         data = data["plan"]
     if not isinstance(data, list):
         raise InputError("the plan must be a list of steps", SourceLocation(file))
-    return PlanFile(file, tuple(data), tuple(SourceLocation(file) for _ in data))
+    notes: tuple[str, ...] = ()
+    if any(isinstance(s, dict) and s.get("expands_to") is not None for s in data):
+        # the simulator knows the simple actions, not the macros: only the expansion is
+        # replayed, whatever the macro step is called
+        notes = (
+            "macro steps are replayed through their expansion (the simple actions); a "
+            "macro's name and arguments are not checked against it here",
+        )
+    return PlanFile(file, tuple(data), tuple(SourceLocation(file) for _ in data), notes)
 
 
 _Atom = tuple[clingo.Symbol, SourceLocation]

@@ -182,21 +182,44 @@ def replay_steps(program: Program, steps: Sequence[PlanStep], offset: int = 0) -
     try:
         replay(program, atoms, offset + len(steps))
     except PlanError:
+        n = len(steps)
         raise PlanError(
-            f"the plan of {len(steps)} steps does not replay on the encoding as written: "
-            "with exactly its actions, one a step, the program has no answer set"
+            f"the plan of {n} step{'s' * (n != 1)} does not replay on the encoding as written: "
+            "with exactly its actions, one a step, the program has no answer set (macrogen "
+            "validate --plan names the step that fails, on an instance of a domain it knows)"
         ) from None
     return bool(program.macros) and offset == 0 and replay_expansion(program, steps)
 
 
-def steps_of(raw: Sequence[dict[str, object]], program: Program) -> list[PlanStep]:
-    """Plan steps from the JSON steps of a plan file (macro steps expanded anew)."""
+_INT_RANGE = range(-(2**31), 2**31)  # clingo's numbers
+
+
+def steps_of(raw: Sequence[object], program: Program, file: str = "<plan>") -> list[PlanStep]:
+    """Plan steps from the JSON steps of a plan file (macro steps expanded anew);
+    :class:`InputError` at the file for a step that is not ``{"action": NAME, "args": [..]}``
+    with numbers clingo can hold or strings."""
     out = []
     for k, s in enumerate(raw):
-        name = str(s["action"])
+        if not isinstance(s, dict) or not isinstance(s.get("action"), str):
+            raise InputError(
+                f'step {k + 1} of the plan is not a step {{"action": NAME, "args": [...]}}',
+                SourceLocation(file),
+            )
+        name = s["action"]
         args_raw = s.get("args", [])
-        assert isinstance(args_raw, list)
-        args = tuple(a if isinstance(a, int) else str(a) for a in args_raw)
+        bad = not isinstance(args_raw, list) or any(
+            isinstance(a, bool)
+            or not isinstance(a, int | str)
+            or (isinstance(a, int) and a not in _INT_RANGE)
+            for a in args_raw
+        )
+        if bad:
+            raise InputError(
+                f"step {k + 1} of the plan ({name}): its args must be a list of numbers "
+                "(32-bit, as clingo's) and strings",
+                SourceLocation(file),
+            )
+        args = tuple(args_raw)
         terms = [term_of(_value_symbol(a)) for a in args]
         out.append(PlanStep(k, name, args, _expansion(program, name, terms)))
     return out
