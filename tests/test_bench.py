@@ -640,6 +640,8 @@ def test_cli_bench_and_exit_status(
         (["--jobs", "0"], "--jobs: expected an integer from 1"),
         (["--db", "{enc}"], "refusing to overwrite an input"),
         (["--plan-args", '"unclosed'], "cannot read --plan-args"),
+        (["--plan-args", "--timeout 1000"], "--timeout is the benchmark's own option"),
+        (["--encodings", "std={enc}+{enc}"], "twice"),
     ],
 )
 def test_cli_bad_input_is_one_line(
@@ -1111,3 +1113,15 @@ def test_a_pair_whose_file_changes_while_it_runs_is_not_stored(
         summary = run_benchmark(store, encodings, instances, settings, planner=fake)
         assert [Path(r.instance).name for r in store.records()] == ["a.lp"]
     assert summary.changed == 1 and "1 not stored: a file changed" in str(summary)
+
+
+def test_instances_given_twice_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: a second --instances silently replaced the first."""
+    specs, root = bench_setup(tmp_path, {"2_4/a.lp": "%fake solve 1\n"})
+    args = ["bench", "--encodings", specs[0], "--instances", str(root), "--instances", str(root)]
+    code, _, err = run_cli([*args, "--db", str(tmp_path / "r.sqlite")], capsys)
+    assert (
+        code == 2 and "--instances is given twice" in err and not (tmp_path / "r.sqlite").exists()
+    )

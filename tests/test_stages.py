@@ -133,3 +133,17 @@ def test_the_knowledge_files_are_selected_once(
     assert result.solved and A.validate_plan(inst, [s.to_json() for s in result.steps]).ok
     assert len(result.stats["stages"]) == 4 and len(selected) == 1
     assert selected[0].model is not None  # saes.lp recognised: its files load in every stage
+
+
+def test_a_macros_only_encoding_is_refused_before_any_stage(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: the stages were planned, then the whole plan could not be replayed
+    (exit 5, "a defect of macrogen's") for want of simple actions to choose."""
+    maes_only = str(ROOT / "encodings/generated/maes_only.lp")
+    ((_, inst),) = A.generate("extended", [3], [4], 1, 5)
+    path = tmp_path / "i.lp"
+    path.write_text(A.write_instance(inst))
+    assert main(["plan", maes_only, str(path), "--stages", "2"]) == 2
+    err = capsys.readouterr().err
+    assert "macros-only encoding cannot choose" in err and len(err.strip().splitlines()) == 1

@@ -279,6 +279,10 @@ def parse_encodings(specs: Iterable[str]) -> tuple[Encoding, ...]:
             if not all(parts):
                 raise InputError(f"malformed --encodings item {item!r} (an empty file name)")
             files = [Path(p).absolute() for p in parts]
+            twice = [f for k, f in enumerate(files) if f in files[:k]]
+            if twice:
+                # clingo would read it twice (its #const redefined): every run an error
+                raise InputError(f"--encodings item {item!r} names {twice[0]} twice")
             encodings.append(load_encoding(name.strip(), files, backend))
     if not encodings:
         raise InputError("no encoding given (--encodings NAME=PATH,...)")

@@ -62,7 +62,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar="NAME=PATH[+PATH],...",
         help="named encodings; '+' joins files into one encoding (the first is the main one)",
     )
-    what.add_argument("--instances", metavar="DIR", help="DIR/<links>_<angles>/*.lp or *.asp")
+    what.add_argument(
+        "--instances",
+        action=_Once,
+        metavar="DIR",
+        help="DIR/<links>_<angles>/*.lp or *.asp",
+    )
     _how_options(parser.add_argument_group("how"))
     _slurm_options(parser.add_argument_group("Slurm"))
     parser.set_defaults(run=run)
@@ -139,6 +144,22 @@ def _slurm_options(slurm: argparse._ArgumentGroup) -> None:
 # ---------------------------------------------------------------------------------------------
 
 
+class _Once(argparse.Action):
+    """An option given at most once: a second --instances would silently replace the
+    first."""
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: object,
+        option_string: str | None = None,
+    ) -> None:
+        if getattr(namespace, self.dest, None) is not None:
+            parser.error(f"{option_string} is given twice: give one directory")
+        setattr(namespace, self.dest, values)
+
+
 def _split(text: str, what: str) -> list[str]:
     try:
         return shlex.split(text)
@@ -146,8 +167,19 @@ def _split(text: str, what: str) -> list[str]:
         raise InputError(f"cannot read {what} {text!r}: {exc}") from None
 
 
+# the benchmark's own options: a --plan-args copy would override them in the planner while
+# the store records the benchmark's (a row that says 300 s of a run limited to 1000 s)
+_OWN_OPTIONS = ("--timeout", "--memory-limit", "--mode", "--json")
+
+
 def _settings(args: argparse.Namespace) -> Settings:
     planner_args = tuple(_split(args.plan_args, "--plan-args"))
+    for word in planner_args:
+        if word.split("=", 1)[0] in _OWN_OPTIONS:
+            raise InputError(
+                f"--plan-args: {word.split('=', 1)[0]} is the benchmark's own option: "
+                "give it to bench itself"
+            )
     return Settings(args.timeout, args.memory_limit, args.mode, planner_args, args.grace)
 
 

@@ -65,6 +65,7 @@ def plan_in_stages(
 
     if per_stage < 1:
         raise InputError(f"a stage adds at least one goal entry, not {per_stage}")
+    _check_simple_actions(encoding, instance, options)
     deadline = Deadline(timeout)
     options = _selected(encoding, options)
     total = stager.goal_count(instance)
@@ -94,6 +95,22 @@ def plan_in_stages(
             steps += [PlanStep(offset + s.step, s.action, s.args, s.expands_to) for s in part.steps]
             simple += part.expanded
     return _whole(encoding, instance, steps, stages, deadline, options)
+
+
+def _check_simple_actions(encoding: Sequence[str], instance: str, options: dict[str, Any]) -> None:
+    """The stages' plans are put together and replayed as simple actions: an encoding that
+    cannot choose them (macros only) is refused before any stage is planned."""
+    from macrogen.plan import load_program
+
+    program = load_program(
+        list(encoding), [instance], options.get("dialects"), options.get("constants")
+    )
+    if program.macros and all(n in program.macros for n, _ in program.actions):
+        raise InputError(
+            "--stages replays the stages' plans as simple actions, which this macros-only "
+            "encoding cannot choose: plan it without --stages, or use the encoding with the "
+            "simple actions too"
+        )
 
 
 def _selected(encoding: Sequence[str], options: dict[str, Any]) -> dict[str, Any]:
