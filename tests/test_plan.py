@@ -658,3 +658,24 @@ def test_an_encoding_that_holds_its_instance_plans_alone(
     )
     assert main(["plan", str(enc)]) == 0
     assert "optimal plan of 2 steps" in capsys.readouterr().out
+
+
+def test_an_embedded_script_is_refused_at_its_place(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: `#script (python)` in an encoding gave "syntax error" with no
+    place (the safety check grounded it) and `plan` "clingo cannot read this file"."""
+    enc = tmp_path / "s.lp"
+    enc.write_text(
+        "#const horizon=2.\ntime(0..horizon).\nval(1,0).\n"
+        "#script (python)\ndef f(): return 1\n#end.\n"
+        "{ inc(T) } :- time(T), T < horizon.\n"
+        "val(V+1,T+1) :- inc(T), val(V,T).\n"
+        "val(V,T+1) :- val(V,T), time(T), T < horizon, not inc(T).\n"
+        ":- not val(2,horizon).\n"
+    )
+    assert main(["parse", str(enc)]) == 0  # the schemas do not need the script
+    capsys.readouterr()
+    code = main(["plan", str(enc)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.startswith(f"{enc}:4:") and len(err.strip().splitlines()) == 1, err

@@ -428,6 +428,8 @@ def _check_safety(name: str, statements: list[A.AST]) -> None:
         # adding may fail too (a constant defined twice): clingo's first message says why
         with A.ProgramBuilder(ctl) as builder:
             for stm in statements:
+                if stm.ast_type == A.ASTType.Script:
+                    continue  # not a rule: nothing to check, and not to be run here
                 if stm.ast_type == A.ASTType.Rule:
                     stm = stm.update(body=[*stm.body, never])
                 elif stm.ast_type == A.ASTType.Program and stm.name != "base":

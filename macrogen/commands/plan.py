@@ -212,9 +212,11 @@ def _refuse_unloadable(files: list[str]) -> None:
     for f in files:
         try:
             ctl.load(f)
-        except RuntimeError:
+        except RuntimeError as exc:
             if messages.errors:
                 raise clingo_error(messages.errors[0]) from None
+            if str(exc).strip():  # some refusals come as the exception alone (a #script)
+                raise clingo_error(str(exc).strip()) from None
             raise InputError("clingo cannot read this file", SourceLocation(f)) from None
 
 
