@@ -27,7 +27,9 @@ from macrogen.model import (
     Effect,
     Lit,
     LocalConstraint,
+    Role,
     Rule,
+    Statement,
     Var,
 )
 
@@ -163,7 +165,17 @@ def domain_json(domain: Domain) -> dict[str, Any]:
         "horizon": domain.horizon,
         "convention": str(domain.convention or "internal"),
         "one_action_per_step": domain.one_action_per_step,
+        "constraints": [
+            {"constraint": " ".join(s.text.split()), "location": str(s.location)}
+            for s in _global_constraints(domain)
+        ],
     }
+
+
+def _global_constraints(domain: Domain) -> list[Statement]:
+    """The constraints of no single action: over the state, several steps or what the actions
+    register (the planner applies them as written; a macro refuses what it cannot carry)."""
+    return [s for s in domain.statements if s.role == Role.CONSTRAINT]
 
 
 def action_text(a: ActionSchema, domain: Domain) -> str:
@@ -215,5 +227,9 @@ def domain_text(domain: Domain) -> str:
         + f"\nhorizon      {domain.horizon or '-'}"
         + f"\nconvention   {domain.convention or 'internal'}"
         + ("" if domain.one_action_per_step else "\nper step     several actions (a macro alone)")
+        + "".join(
+            f"\n{'constraints' if i == 0 else '':<12} {' '.join(s.text.split())}  ({s.location})"
+            for i, s in enumerate(_global_constraints(domain))
+        )
     )
     return "\n\n".join(parts) + "\n"

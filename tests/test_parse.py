@@ -1608,3 +1608,18 @@ def test_the_light_split_by_time_is_the_readers(encoding: str, tmp_path: Path) -
     read = domain_parts(load_domain(str(root / encoding)))
     assert light == read
     assert ":-" in read.goal  # the goal is a constraint at the horizon
+
+
+def test_constraints_of_no_single_action_are_listed(capsys: pytest.CaptureFixture[str]) -> None:
+    """Found by a probe: a constraint over a registered auxiliary (asprilo's `move/3`)
+    applied when planning but showed nowhere in `parse`."""
+    from macrogen.cli import main
+
+    saes = str(REPO / "encodings/base/saes.lp")
+    assert main(["parse", saes, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    (c,) = data["constraints"]
+    assert c["constraint"] == ":- time(T), #count{ X : action(T,X) } > 1."
+    assert c["location"].endswith("saes.lp:86:1")
+    assert main(["parse", saes]) == 0
+    assert "constraints  :- time(T), #count{ X : action(T,X) } > 1." in capsys.readouterr().out
