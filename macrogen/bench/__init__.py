@@ -132,55 +132,73 @@ def run_benchmark(
     """
     store.register_encodings(e.name for e in encodings)
     tasks = make_tasks(encodings, instances, settings)
-    stored = store.stored()
-    todo = pending_tasks(tasks, {k: status for k, (status, _) in stored.items()}, retry)
-    env = current_environment()
-    statuses: Counter[str] = Counter()
-    elsewhere = 0
-    errors: list[Record] = []
-    stale_after = settings.timeout + settings.grace + TERM_GRACE_S + CLAIM_MARGIN_S
-
-    deferred: list[Task] = []  # claimed by another process when their turn came
-
-    changed: set[RunKey] = set()
-
-    def claim(task: Task) -> bool:
-        if not _unchanged(task):
-            changed.add(task.key)  # hashed when the benchmark began: another pair now
-            return False
-        row = stored.get(task.key)
-        if store.claim(task.key, stale_after=stale_after, replaceable=row[1] if row else None):
-            return True
-        deferred.append(task)
-        return False
-
-    def keep(task: Task, result: RunResult) -> None:
-        nonlocal elsewhere
-        if not _unchanged(task):
-            changed.add(task.key)  # edited while it ran: the row would name the old files
-            return
-        record = record_for(task, result, env)
-        if not store.put(record, replace=task.key in stored):
-            elsewhere += 1  # stored meanwhile by another writer (a --collect): theirs is kept
-            return
-        statuses[record.status] += 1
-        if record.status == "error" and not errors:
-            errors.append(record)
-        if on_record is not None:
-            on_record(record)
-
+    run = _Session(store, settings, on_record)
+    todo = pending_tasks(tasks, {k: status for k, (status, _) in run.stored.items()}, retry)
     skipped = len(tasks) - len(todo)
     try:
         run_tasks(
-            todo, keep, jobs=jobs, planner=planner, progress=progress, skipped=skipped, claim=claim
+            todo,
+            run.keep,
+            jobs=jobs,
+            planner=planner,
+            progress=progress,
+            skipped=skipped,
+            claim=run.claim,
         )
         # a pair another process claimed is not done until it is stored: wait for it, or
         # run it here when that process has stopped without storing it
-        elsewhere += _wait_for_others(store, deferred, stored, claim, keep, planner)
+        run.elsewhere += _wait_for_others(
+            store, run.deferred, run.stored, run.claim, run.keep, planner
+        )
     finally:
         store.release_claims()
-    first_error = next(iter(errors), None)
-    return BenchSummary(len(tasks), skipped, dict(statuses), elsewhere, first_error, len(changed))
+    first_error = next(iter(run.errors), None)
+    return BenchSummary(
+        len(tasks), skipped, dict(run.statuses), run.elsewhere, first_error, len(run.changed)
+    )
+
+
+class _Session:
+    """One benchmark's bookkeeping: what it claims, what it stores, what it leaves."""
+
+    def __init__(
+        self, store: Store, settings: Settings, on_record: Callable[[Record], None] | None
+    ) -> None:
+        self.store = store
+        self.stored = store.stored()
+        self.env = current_environment()
+        self.on_record = on_record
+        self.stale_after = settings.timeout + settings.grace + TERM_GRACE_S + CLAIM_MARGIN_S
+        self.statuses: Counter[str] = Counter()
+        self.elsewhere = 0
+        self.errors: list[Record] = []
+        self.deferred: list[Task] = []  # claimed by another process when their turn came
+        self.changed: set[RunKey] = set()
+
+    def claim(self, task: Task) -> bool:
+        if not _unchanged(task):
+            self.changed.add(task.key)  # hashed when the benchmark began: another pair now
+            return False
+        row = self.stored.get(task.key)
+        replaceable = row[1] if row else None
+        if self.store.claim(task.key, stale_after=self.stale_after, replaceable=replaceable):
+            return True
+        self.deferred.append(task)
+        return False
+
+    def keep(self, task: Task, result: RunResult) -> None:
+        if not _unchanged(task):
+            self.changed.add(task.key)  # edited while it ran: the row would name the old files
+            return
+        record = record_for(task, result, self.env)
+        if not self.store.put(record, replace=task.key in self.stored):
+            self.elsewhere += 1  # stored meanwhile by another writer (a --collect): theirs kept
+            return
+        self.statuses[record.status] += 1
+        if record.status == "error" and not self.errors:
+            self.errors.append(record)
+        if self.on_record is not None:
+            self.on_record(record)
 
 
 def _unchanged(task: Task) -> bool:
