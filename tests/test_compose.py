@@ -672,6 +672,12 @@ def test_a_constraint_over_the_actions_of_two_steps_is_refused_not_dropped() -> 
     count = text.replace(":- inc(T), inc(T+1).", ":- #count{ T : inc(T) } > 2.")
     with pytest.raises(CompositionError, match="counts the actions of every step"):
         _compose(read_domain_text(count, "base.lp"), "macro inc2 = inc ; inc.\n")
+    # the same through what the action registers
+    reg = count.replace(
+        ":- #count{ T : inc(T) } > 2.", "up(T) :- inc(T).\n:- #count{ T : up(T) } > 2."
+    )
+    with pytest.raises(CompositionError, match="counts the actions of every step"):
+        _compose(read_domain_text(reg, "base.lp"), "macro inc2 = inc ; inc.\n")
     # "something happened at T-1" holds inside a macro whose every step registers it...
     gap = text.replace(
         ":- inc(T), inc(T+1).",

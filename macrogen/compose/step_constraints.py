@@ -28,6 +28,7 @@ from macrogen.model import (
     Lit,
     Role,
     Rule,
+    Signature,
     Statement,
     Term,
     Var,
@@ -46,6 +47,7 @@ def check_step_constraint(
     """``s`` reads the actions and auxiliaries ``acts`` (and state atoms at ``times``):
     refused unless the macro encoding keeps it as written."""
     assert s.rule is not None
+    check_step_count(s, domain, frame, where)  # `#count{ T : up(T) } > 2`: every step
     steps = {a.args[-1] if a.args else None for a in acts} | times
     if len(steps) == 1 and all(isinstance(t, Var) for t in steps):
         _read_as_global(s, domain, acts, times, frame, where)
@@ -92,7 +94,9 @@ def check_step_count(s: Statement, domain: Domain, frame: Frame, where: SourceLo
         if not isinstance(b, Agg):
             continue
         for a, _ in cmp_free(b):
-            if domain.action(a.pred) is None or not a.args:
+            sig = Signature(a.pred, len(a.args))
+            registered = sig in domain.auxiliaries and sig not in domain.derived
+            if not a.args or (domain.action(a.pred) is None and not registered):
                 continue
             step = a.args[-1]
             if isinstance(step, Var) and step.name not in outside:
