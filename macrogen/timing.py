@@ -86,6 +86,9 @@ class TimeModel:
     declared_fluents: set[Key] = field(default_factory=set)  # %@fluent, arity with time
     # unary predicates given by facts alone (num(0..9)): a V bound by one ranges over it
     domains: set[str] = field(default_factory=set)
+    # predicates that facts and rules over such predicates alone define (adjacency on a
+    # grid of cells): no time argument, whatever V+1 they hold
+    derived_statics: set[Key] = field(default_factory=set)
 
     def is_timed(self, atom: Atom) -> bool:
         return (atom.pred, len(atom.args)) in self.positions
@@ -232,6 +235,7 @@ def analyse(
         tm.time_pred = _find_time_pred(rules, tm.positions, tm.statics)
         tm.horizon = horizon or _find_horizon(rules, tm.time_pred, parsed)
     tm.domains = _fact_domains(rules) - {tm.time_pred}
+    tm.derived_statics = _derived_statics(rules, tm.time_pred)
     _find_positions(tm, rules)
     if not tm.multishot and tm.time_pred is None:
         # time(T) only beside atoms whose time argument is known from other rules
@@ -420,7 +424,11 @@ def _time_vars(rule: Rule, tm: TimeModel, weak: bool = True) -> set[str]:
     values: set[str] = set()  # variables at the other arguments of time-indexed atoms
     for a, _ in atoms_of(rule):
         pos = tm.positions.get(key(a))
-        if pos is None and key(a) not in tm.statics and not _fact_domain(a, tm):
+        if (
+            pos is None
+            and key(a) not in tm.statics | tm.derived_statics
+            and not _fact_domain(a, tm)
+        ):
             # the time argument not known yet: any V+k may be it, unless V ranges over a
             # domain given by facts (succ(V,V+1) :- num(V), num(V+1).)
             maybe.update(
@@ -437,7 +445,7 @@ def _time_vars(rule: Rule, tm: TimeModel, weak: bool = True) -> set[str]:
             found.add(v)
     # X of at(X,T) is a value, so cell(X+1) beside it is arithmetic, not a time shift
     if weak:
-        found.update(maybe - values)
+        found.update(maybe - values - _successor_vars(rule, tm))
     if tm.horizon is not None:
         for c in _comparisons(rule):
             iv = interval_var(c)
@@ -449,6 +457,54 @@ def _time_vars(rule: Rule, tm: TimeModel, weak: bool = True) -> set[str]:
                 if constant_of(other) == tm.horizon and not any(term_vars(other)):
                     found.update(term_vars(side))
     return found
+
+
+def _derived_statics(rules: list[tuple[int, SourceStatement]], time_pred: str | None) -> set[Key]:
+    """The predicates whose every rule is a fact or reads only such predicates (and
+    comparisons): ``cell(X,Y) :- col(X), row(Y).``, ``adj(X,Y,X+1,Y) :- cell(X,Y),
+    col(X+1).`` beside the instance's ``col/1`` and ``row/1`` facts. A predicate no rule
+    defines is not among them (the instance may not be there), nor the time predicate."""
+    bodies: dict[Key, list[list[Key]]] = {}
+    for _, s in rules:
+        rule = s.rule
+        assert rule is not None
+        if not isinstance(rule.head, Atom):
+            for a, in_head in atoms_of(rule):
+                if in_head:
+                    bodies.setdefault(key(a), []).append([("", -1)])  # chosen: never static
+            continue
+        reads = [key(a) for b in rule.body for a, _ in body_atoms(b)]
+        if any(not isinstance(b, Lit | Cmp) for b in rule.body):
+            reads.append(("", -1))  # an aggregate or a conditional literal: not read here
+        bodies.setdefault(key(rule.head), []).append(reads)
+    static: set[Key] = set()
+    changed = True
+    while changed:
+        changed = False
+        for k, defs in bodies.items():
+            if k in static or k[0] == time_pred:
+                continue
+            if all(all(r in static for r in reads) for reads in defs):
+                static.add(k)
+                changed = True
+    return static
+
+
+def _successor_vars(rule: Rule, tm: TimeModel) -> set[str]:
+    """``L`` of ``cell(L), cell(L+1)`` (or ``cell(X,Y), cell(X+1,Y)``) in the body: both ends
+    of a step over one domain, a successor relation (grid adjacency), not two time points.
+    (A frame rule has ``f(T)`` in the body and ``f(T+1)`` in the head.)"""
+    plain: set[tuple[str, int, str]] = set()
+    shifted: set[tuple[str, int, str]] = set()
+    for b in rule.body:
+        if not (isinstance(b, Lit) and b.sign == POS) or key(b.atom) in tm.positions:
+            continue
+        for i, t in enumerate(b.atom.args):
+            if isinstance(t, Var) and not t.is_wild:
+                plain.add((b.atom.pred, i, t.name))
+            elif (v := _shifted_var(t)) is not None:
+                shifted.add((b.atom.pred, i, v))
+    return {v for (p, i, v) in shifted if (p, i, v) in plain}
 
 
 def _fact_domain(atom: Atom, tm: TimeModel) -> bool:

@@ -149,3 +149,25 @@ def test_arithmetic_in_a_static_is_not_a_time_shift_in_any_order(first: int) -> 
     assert tm.positions == {("at", 3): 2, ("right", 2): 1}
     (bound,) = [i for i, s in enumerate(parsed.statements) if "lane(X+1" in s.text]
     assert tm.rule_var[bound] == "T"
+
+
+@pytest.mark.parametrize(
+    "adjacency",
+    [
+        # both ends of a step over one domain, the instance not given (docs' "no sign")
+        "adj(L,L+1) :- cell(L), cell(L+1).\nadj(L+1,L) :- cell(L), cell(L+1).\n",
+        # a grid from the instance's rows and columns
+        "col(1..3). row(1..2).\ncell(X,Y) :- col(X), row(Y).\n"
+        "adj((X,Y),(X+1,Y)) :- cell(X,Y), col(X+1).\nadj((X,Y),(X,Y+1)) :- cell(X,Y), row(Y+1).\n",
+    ],
+)
+def test_grid_adjacency_is_not_time(adjacency: str) -> None:
+    """Found by a probe: `adj(L,L+1) :- cell(L), cell(L+1).` (and visit-all's grid) was
+    refused as "cannot read the time steps consistently", L taken for a step."""
+    text = (
+        "#const horizon=3.\ntime(0..horizon).\n" + adjacency + "{ go(A,B,T) : adj(A,B) } 1 :- "
+        "time(T), T < horizon.\n:- go(A,B,T), not at(A,T).\nat(B,T+1) :- go(A,B,T).\n"
+        "at(A,T+1) :- at(A,T), time(T), T < horizon, not go(A,_,T).\n"
+    )
+    tm = time_model(text)
+    assert tm.positions == {("go", 3): 2, ("at", 2): 1}
