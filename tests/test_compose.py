@@ -678,6 +678,10 @@ def test_a_constraint_over_the_actions_of_two_steps_is_refused_not_dropped() -> 
     )
     with pytest.raises(CompositionError, match="counts the actions of every step"):
         _compose(read_domain_text(reg, "base.lp"), "macro inc2 = inc ; inc.\n")
+    # the same with a second step variable, which the reader keeps only as written
+    two_vars = text.replace(":- inc(T), inc(T+1).", ":- inc(T), inc(S), S = T+1.")
+    with pytest.raises(CompositionError, match="reads inc/1 at several time points"):
+        _compose(read_domain_text(two_vars, "base.lp"), "macro inc2 = inc ; inc.\n")
     # "something happened at T-1" holds inside a macro whose every step registers it...
     gap = text.replace(
         ":- inc(T), inc(T+1).",

@@ -12,7 +12,11 @@ from __future__ import annotations
 
 from macrogen.compose.macro import Frame
 from macrogen.compose.stages import Stages
-from macrogen.compose.step_constraints import check_step_constraint, check_step_count
+from macrogen.compose.step_constraints import (
+    check_step_constraint,
+    check_step_count,
+    check_unread_constraint,
+)
 from macrogen.compose.terms import TIME
 from macrogen.errors import CompositionError, SourceLocation
 from macrogen.model import (
@@ -37,6 +41,8 @@ def state_constraints(
     for s in domain.statements:
         if s.role == Role.CONCURRENCY and s.rule is not None:
             check_step_count(s, domain, frame, where)
+        if s.role == Role.CONSTRAINT and s.rule is None:
+            check_unread_constraint(s, domain, frame, where)
         if s.role != Role.CONSTRAINT or s.rule is None:
             continue
         rule = _on_one_state(s, domain, frame, stages, where)

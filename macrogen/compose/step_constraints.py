@@ -85,6 +85,28 @@ def _read_as_global(
         )
 
 
+def check_unread_constraint(
+    s: Statement, domain: Domain, frame: Frame, where: SourceLocation
+) -> None:
+    """A constraint over several time points that macrogen keeps only as written (``S =
+    T+1`` with two step variables): when it reads actions or what they register, a macro
+    of them may break it where the base does not, so it is refused."""
+    acts = [
+        r
+        for r in s.reads
+        if domain.action(r.name) is not None
+        or (Signature(r.name, r.arity) in domain.auxiliaries and r not in domain.derived)
+    ]
+    if acts:
+        names = ", ".join(f"{r.name}/{r.arity}" for r in acts)
+        raise CompositionError(
+            f"macro '{frame.name}': the constraint at {s.location} reads {names} at several "
+            "time points that macrogen does not read apart (write them as T and T+1); a "
+            "macro's steps are one step of the macro encoding, so it cannot carry it",
+            where,
+        )
+
+
 def check_step_count(s: Statement, domain: Domain, frame: Frame, where: SourceLocation) -> None:
     """A bound on the actions of a step counts the macro as one of them (the emitter adds
     it); a count whose step variable is the aggregate's own bounds every step together."""
