@@ -30,6 +30,7 @@ __all__ = [
     "refuse_duplicates",
     "refuse_overwriting",
     "store_files",
+    "writable",
     "write_atomic",
 ]
 
@@ -73,6 +74,7 @@ def refuse_overwriting(outputs: Iterable[Named], inputs: Iterable[Named]) -> Non
     seen: list[tuple[Named, Path, tuple[int, int] | None]] = []
     for out in outputs:
         where = SourceLocation(str(out.path))
+        writable(out.path)  # a read-only file or a device: said before any work is done
         resolved, identity = _resolved(out.path), _identity(out.path)
         for n, path, ident in ins:
             if path == resolved or (identity is not None and identity == ident):
@@ -184,7 +186,7 @@ def atomic_output(path: str | os.PathLike[str], binary: bool = False) -> Iterato
     The content goes to a temporary file in the same directory, which then replaces ``path``
     with the mode a plain ``open()`` would give it.
     """
-    p = _writable(Path(path))
+    p = writable(Path(path))
     directory = p.parent if str(p.parent) else Path(".")
     if not directory.is_dir():
         raise InputError("the output directory does not exist", _loc(directory))
@@ -212,7 +214,7 @@ def atomic_output(path: str | os.PathLike[str], binary: bool = False) -> Iterato
         _LIVE.discard(tmp or "")
 
 
-def _writable(p: Path) -> Path:
+def writable(p: Path) -> Path:
     """The file to replace for output ``p``: its target when it is a symbolic link (the link
     stays a link). A directory, a device, a pipe or a read-only file is refused: replacing
     it with a regular file would destroy what it is."""

@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from macrogen.commands.plan import print_memout, step_lines
+from macrogen.commands.plan import checked_instances, print_memout, step_lines
 from macrogen.errors import InputError
 from macrogen.fileio import Named, refuse_duplicates
 from macrogen.parse import dialect_names
@@ -39,6 +39,7 @@ def run_fd_backend(args: argparse.Namespace) -> int:
     files += [Named.of("--add", f) for f in args.add]
     files += [Named.of("an instance", f) for f in args.instance]
     refuse_duplicates(files)
+    checked_instances(args.instance)  # an inconsistent instance is refused as by clingo's
     name = args.fd_config or (DEFAULT_SATISFICING if args.satisficing else DEFAULT_OPTIMAL)
     conf = config(name)
     if args.satisficing and conf.optimal and args.fd_config is not None:

@@ -18,7 +18,7 @@ from macrogen.commands.generate import angle_count
 from macrogen.commands.plan import Memout, plan_bounded
 from macrogen.domains import articulated, lower_bound
 from macrogen.errors import InputError, SourceLocation
-from macrogen.fileio import Named, refuse_overwriting, write_atomic
+from macrogen.fileio import Named, refuse_overwriting, writable, write_atomic
 from macrogen.pipeline import compile_macros
 from macrogen.plan import Plan
 
@@ -93,6 +93,8 @@ def _plan(files: list[str], instance: Path, timeout: float, constants: dict[str,
 
 def run(args: argparse.Namespace) -> int:
     root, out = Path(args.root), Path(args.out)
+    if args.picture is not None:
+        _check_picture(Path(args.picture))
     _prepare(root, out)
     base = [str(root / BASE), str(root / SYMMETRY)]
     maes = _compile(root, base, out)
@@ -228,6 +230,20 @@ def _replay(
         if not check.ok:
             status = 1
     return status
+
+
+def _check_picture(p: Path) -> None:
+    """A --picture the demo could never write is refused before the work; only a missing
+    matplotlib skips the drawing at the end."""
+    from macrogen.domains.pictures import FORMATS
+
+    where = SourceLocation(str(p))
+    if p.suffix.lstrip(".").lower() not in FORMATS:
+        raise InputError("--picture: a picture is written as .svg, .png or .gif", where)
+    directory = p.parent if str(p.parent) else Path(".")
+    if not directory.is_dir():
+        raise InputError("--picture: the output directory does not exist", where)
+    writable(p)
 
 
 def _draw(instance: str, result: Plan, picture: str) -> bool:

@@ -50,6 +50,9 @@ def run(args: argparse.Namespace) -> int:
         )
     targets = [out / "domain.pddl", *([out / "problem.pddl"] if args.instance else [])]
     refuse_overwriting([Named.of("--pddl", t) for t in targets], inputs)
+    from macrogen.commands.plan import checked_instances
+
+    checked_instances(args.instance)  # an instance the domain refuses makes no problem
     export = export_encoding(encoding, args.instance, dialect_names(args.dialect))
     texts = [export.domain_text, *([export.problem_text or ""] if args.instance else [])]
     out.mkdir(parents=True, exist_ok=True)

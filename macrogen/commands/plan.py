@@ -33,7 +33,16 @@ from macrogen.plan import MODES, Plan, PlanStatus, clingo_error, load_program, p
 from macrogen.plan.result import action_text
 from macrogen.processes import ChildError, run_in_child
 
-__all__ = ["EXIT_MEMOUT", "KILL_GRACE_S", "Memout", "plan_bounded", "register", "render", "run"]
+__all__ = [
+    "EXIT_MEMOUT",
+    "KILL_GRACE_S",
+    "Memout",
+    "checked_instances",
+    "plan_bounded",
+    "register",
+    "render",
+    "run",
+]
 
 KILL_GRACE_S = 0.5  # past its --timeout, the planning child is killed after this long
 EXIT_MEMOUT = 4  # the exit status of a planner out of memory under --memory-limit
@@ -346,7 +355,7 @@ def _races(instances: list[str], options: dict[str, Any]) -> bool:
     )
 
 
-def _checked(instances: list[str]) -> list[tuple[str, DomainPlugin]]:
+def checked_instances(instances: list[str]) -> list[tuple[str, DomainPlugin]]:
     """The instances a domain plugin knows, each checked: an inconsistent one is refused."""
     known = []
     for path in instances:
@@ -378,7 +387,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("--plain already loads no knowledge files: leave --knowledge out")
     start = "0" if args.plain else (args.start_horizon or "auto")
     knowledge = not args.plain and args.knowledge == "auto"
-    known = _checked(args.instance)
+    known = checked_instances(args.instance)
     if args.show:
         if not known:
             raise InputError("--show: no domain plugin knows the instance, so none can draw it")

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from macrogen.errors import InputError, SourceLocation
-from macrogen.fileio import atomic_output
+from macrogen.fileio import atomic_output, writable
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -52,6 +52,7 @@ def check_output(path: str | os.PathLike[str]) -> str:
         raise InputError("is a directory: give a file to write", SourceLocation(str(p)))
     if not directory.is_dir():
         raise InputError("the output directory does not exist", SourceLocation(str(directory)))
+    writable(p)  # read-only, a device: refused now, not after the work
     return fmt
 
 
