@@ -213,3 +213,24 @@ def test_a_world_that_refuses_an_action_ends_the_run_with_the_reason() -> None:
     assert not run.goal_reached and len(run.steps) == 2
     assert run.reason.startswith("the world refused ") and "the gripper is blocked" in run.reason
     assert run.final == run.steps[-1].observed
+
+
+def test_every_fault_is_listed_in_the_text() -> None:
+    """Found by a probe: two faults after one action showed as one (the text kept the last
+    of each action), so "4 faults" listed 3."""
+    from macrogen.commands.execute import render
+
+    data = {
+        "faults": [
+            {"after": 0, "kind": "slip", "detail": "link 3 slipped from 0 to 90"},
+            {"after": 0, "kind": "drop", "detail": "gripper 1 lost link 2"},
+        ],
+        "plans": [],
+        "executed": [{"index": 0, "action": "a", "args": [1]}],
+        "goal_reached": True,
+        "replans": 0,
+        "planning_s": 0.0,
+        "final_state": None,
+    }
+    text = render(data)
+    assert "slipped from 0 to 90" in text and "lost link 2" in text and "2 faults" in text

@@ -91,15 +91,17 @@ def run(args: argparse.Namespace) -> int:
 
 
 def render(data: dict[str, Any]) -> str:
-    faults = {f["after"]: f for f in data["faults"]}
+    faults: dict[int, list[dict[str, Any]]] = {}  # several may strike after one action
+    for f in data["faults"]:
+        faults.setdefault(f["after"], []).append(f)
     plans = {p["after"]: p for p in data["plans"]}
     lines = []
     for index in [-1, *(s["index"] for s in data["executed"])]:
         if index >= 0:
             step = data["executed"][index]
             lines.append(f"  {index:>3}  {step['action']}({','.join(map(str, step['args']))})")
-        if index in faults:
-            lines.append(f"       fault ({faults[index]['kind']}): {faults[index]['detail']}")
+        for f in faults.get(index, ()):
+            lines.append(f"       fault ({f['kind']}): {f['detail']}")
         made = plans.get(index)
         if made is not None:
             kind = "plan" if index == -1 else "re-plan"
