@@ -768,3 +768,33 @@ def test_a_derived_predicate_with_a_conditional_literal_is_read_at_the_inner_sta
     text = emit(domain, comp, sources={"party.lp": PARTY})
     facts = f"lamp(1..2). {lit}\n:- on(L,T). :- off(L,T). :- party(T).\n"
     assert _models(text, facts) == plans
+
+
+BLOCKS_VIA_AUX = """#const horizon=1.
+time(0..horizon).
+loc(table).
+loc(B) :- block(B).
+{ move(B,L,T) : block(B), loc(L), B != L } 1 :- time(T), T < horizon.
+moved(B,L,T) :- move(B,L,T).
+lifted(B,T) :- moved(B,L,T).
+:- move(B,L,T), on(C,B,T).
+:- move(B,L,T), block(L), on(C,L,T).
+on(B,L,T+1) :- moved(B,L,T).
+on(B,L,T+1) :- on(B,L,T), time(T), T < horizon, not lifted(B,T).
+:- goal(B,L), not on(B,L,horizon).
+"""
+
+
+@pytest.mark.parametrize(
+    ("goal", "plans"), [("goal(b,table). goal(a,b).", 1), ("goal(b,c). goal(b,a).", 0)]
+)
+def test_a_step_whose_effect_auxiliary_is_left_out_still_deletes(goal: str, plans: int) -> None:
+    """Found by a probe: `moved/3` feeds both the effect and, through `lifted/2`, the frame's
+    exception; the macro left step 1's copy of it out (step 2 changes on/2 too), so step 1's
+    delete was lost and b stood on c and on a at once. The macro now registers `lifted(B1)`
+    for step 1. Oracle: clingo on the written encoding, the macro alone."""
+    domain = read_domain_text(BLOCKS_VIA_AUX, "bw.lp")
+    comp = _compose(domain, "macro two(B1,L1,B2,L2) = move(B1,L1) ; move(B2,L2).\n")
+    text = emit(domain, comp, sources={"bw.lp": BLOCKS_VIA_AUX})
+    facts = f"block(a;b;c). on(a,table,0). on(b,a,0). on(c,table,0). {goal}\n:- move(B,L,T).\n"
+    assert _models(text, facts) == plans

@@ -14,8 +14,23 @@ from macrogen.compose.macro import Bound, Frame
 from macrogen.compose.stages import Stages
 from macrogen.compose.states import touched
 from macrogen.compose.terms import TIME, add_new
-from macrogen.errors import CompositionError
-from macrogen.model import Atom, Domain, Fn, Role, Rule, Signature, Term, map_terms
+from macrogen.errors import CompositionError, SourceLocation
+from macrogen.model import (
+    POS,
+    Atom,
+    BodyLit,
+    Domain,
+    Fn,
+    Lit,
+    Role,
+    Rule,
+    Signature,
+    Term,
+    Var,
+    map_terms,
+    term_vars,
+)
+from macrogen.walk import subst_term
 
 
 def _feeds(domain: Domain, aux: Signature, action: str | None = None) -> set[tuple[str, int]]:
@@ -99,6 +114,54 @@ def refuse_misplaced(domain: Domain, r: Rule, b: Bound, dropped: bool) -> None:
         )
 
 
+def frame_exceptions(
+    domain: Domain | None, head: Atom, body: tuple[BodyLit, ...], where: SourceLocation | None
+) -> list[Rule]:
+    """The atoms that a frame rule reads as its exception and that an auxiliary rule derives
+    from ``head`` alone, ``lifted(B1) :- m(..)`` for ``head`` ``moved(B1,L1)`` and
+    ``lifted(B,T) :- moved(B,L,T).``, when no effect rule reads them: registered in place of
+    a copy of ``head`` that the macro leaves out (it would fire an effect), so that the frame
+    still stops what the step deletes."""
+    if domain is None:
+        return []
+    frame_reads = {sig for st in domain.statements if st.role == Role.FRAME for sig in st.reads}
+    effect_reads = {
+        sig for st in domain.statements if st.role == Role.EFFECT for sig in st.reads
+    }
+    out: list[Rule] = []
+    for st in domain.statements:
+        rule = st.rule
+        if st.role != Role.AUX or rule is None or not isinstance(rule.head, Atom):
+            continue
+        lit = rule.body[0] if len(rule.body) == 1 else None
+        if not isinstance(lit, Lit):
+            continue
+        h, x = rule.head, lit.atom
+        if lit.sign != POS or x.pred != head.pred or len(x.args) != len(head.args):
+            continue
+        if h.signature not in frame_reads or h.signature in effect_reads:
+            continue
+        sub: dict[str, Term] = {}  # both with their time argument, the macro's step
+        if not all(_bind(a, t, sub) for a, t in zip(x.args, head.args, strict=True)):
+            continue
+        if any(v not in sub for a in h.args for v in term_vars(a)):
+            continue  # a variable of the auxiliary's own: not this registration's
+        args = tuple(subst_term(a, sub) for a in h.args)
+        out.append(Rule(Atom(h.pred, args, h.neg), body, where))
+    return out
+
+
+def _bind(pattern: Term, value: Term, sub: dict[str, Term]) -> bool:
+    if isinstance(pattern, Var):
+        if pattern.is_wild:
+            return True
+        if pattern.name in sub:
+            return sub[pattern.name] == value
+        sub[pattern.name] = value
+        return True
+    return pattern == value
+
+
 def registry(
     steps: Sequence[Bound], frame: Frame, stages: Stages, domain: Domain | None = None
 ) -> list[Rule]:
@@ -122,6 +185,11 @@ def registry(
             if domain is not None:
                 refuse_misplaced(domain, r, b, dropped)
             if dropped:
+                # what the frame reads through it (`lifted(B,T) :- moved(B,L,T).`) still holds
+                # for this step: the macro registers that instead
+                body = tuple(stages.rule_lit_at(lit, b.index) for lit in r.body)
+                mapped = r.head.with_args(map_terms(t, to_macro) for t in r.head.args)
+                add_new(out, frame_exceptions(domain, mapped, body, r.location))
                 # an auxiliary that the base's effect rules read (the study's `affected`):
                 # copied at the macro's step it would add this step's effect at the macro's
                 # end, although a later step changes that fluent (the intermediate states
