@@ -125,9 +125,7 @@ def frame_exceptions(
     if domain is None:
         return []
     frame_reads = {sig for st in domain.statements if st.role == Role.FRAME for sig in st.reads}
-    effect_reads = {
-        sig for st in domain.statements if st.role == Role.EFFECT for sig in st.reads
-    }
+    effect_reads = {sig for st in domain.statements if st.role == Role.EFFECT for sig in st.reads}
     out: list[Rule] = []
     for st in domain.statements:
         rule = st.rule
