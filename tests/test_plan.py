@@ -679,3 +679,21 @@ def test_an_embedded_script_is_refused_at_its_place(
     code = main(["plan", str(enc)])
     err = capsys.readouterr().err
     assert code == 2 and err.startswith(f"{enc}:4:") and len(err.strip().splitlines()) == 1, err
+
+
+def test_idle_steps_between_actions_are_said(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: "optimal plan of 3 steps" listed steps 0, 2 and 3; an idle step
+    the encoding asks for (no two incs in a row) took a time point of its own."""
+    enc = tmp_path / "gap.lp"
+    enc.write_text(
+        "#const horizon=3.\ntime(0..horizon).\nval(1,0).\n"
+        "{ inc(T) } :- time(T), T < horizon.\n:- inc(T), inc(T+1).\n"
+        "val(V+1,T+1) :- inc(T), val(V,T).\n"
+        "val(V,T+1) :- val(V,T), time(T), T < horizon, not inc(T).\n"
+        ":- not val(3,horizon).\n"
+    )
+    assert main(["plan", str(enc)]) == 0
+    out = capsys.readouterr().out
+    assert "optimal plan of 2 steps" in out and "1 idle step between them" in out, out
