@@ -168,3 +168,21 @@ def test_a_closed_walk_that_missed_a_plan_state_is_reopened() -> None:
     session.result.coverage.stopped = "closed"
     _reopen_if_a_plan_left_the_walk(session)  # type: ignore[arg-type]
     assert session.closed and session.result.coverage.stopped == "closed"
+
+
+def test_a_time_out_after_differences_does_not_say_none_were_found() -> None:
+    """Found by a probe: a check that listed 24 counterexamples on states not known to be
+    reachable ended "TIME OUT ... (no difference found so far ...)"."""
+    from types import SimpleNamespace
+
+    from macrogen.check.report import ProofStatus, Verdict
+    from macrogen.commands.check import _verdict
+
+    proof = SimpleNamespace(status=ProofStatus.PROVED)
+    report = SimpleNamespace(
+        verdict=Verdict.TIMEOUT, proof=proof, differences=24, unreachable=24, contradiction=False
+    )
+    (line,) = _verdict(report)  # type: ignore[arg-type]
+    assert "24 differences found so far on states not known to be reachable" in line
+    report.differences = report.unreachable = 0
+    assert "no difference found so far" in _verdict(report)[0]  # type: ignore[arg-type]

@@ -506,7 +506,12 @@ def _verdict(report: EquivalenceReport) -> list[str]:
             f"instance (symbolic check); the instances agree ({_coverage(report)})"
         ]
     elif v is Verdict.TIMEOUT:
-        out = ["TIME OUT before every check ran (no difference found so far; not proved)"]
+        found = (
+            f"{far} difference{'s' * (far != 1)} found so far on states not known to be reachable"
+            if far
+            else "no difference found so far"
+        )
+        out = [f"TIME OUT before every check ran ({found}; not proved)"]
     else:
         out = [f"EQUIVALENT ON REACHABLE STATES ({_coverage(report)}): no difference there"]
     if v is not Verdict.PROVED:
