@@ -487,13 +487,7 @@ def render(result: Plan) -> str:
         lines[0] += f", lower bound {result.lower_bound}"
     if result.gap is not None:
         lines[0] += f", gap {100 * result.gap:.1f}%"
-    lines[0] += f", start {s['start_horizon']}"
-    used = {st.step for st in result.steps}
-    if used and max(used) + 1 > len(used):
-        # steps without an action between others (a constraint asks for them): the plan
-        # takes more time points than it has steps
-        idle = max(used) + 1 - len(used)
-        lines[0] += f"; {idle} idle step{'s' * (idle != 1)} between them"
+    lines[0] += f", start {s['start_horizon']}{_idle_note(result)}"
     lines.extend(step_lines(result))
     if any(st.expands_to is not None for st in result.steps) and not s.get("expansion_replayed"):
         # a macros-only encoding has no choice rules for the simple actions to replay on
@@ -503,6 +497,16 @@ def render(result: Plan) -> str:
             "shows whether it holds\n"
         )
     return head + "\n".join(lines) + "\n" + notes
+
+
+def _idle_note(result: Plan) -> str:
+    """Steps without an action between others (a constraint asks for them): the plan takes
+    more time points than it has steps."""
+    used = {st.step for st in result.steps}
+    if not used or max(used) + 1 == len(used):
+        return ""
+    idle = max(used) + 1 - len(used)
+    return f"; {idle} idle step{'s' * (idle != 1)} between them"
 
 
 def print_memout(memout: Memout, as_json: bool) -> int:
