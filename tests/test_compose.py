@@ -798,3 +798,32 @@ def test_a_step_whose_effect_auxiliary_is_left_out_still_deletes(goal: str, plan
     text = emit(domain, comp, sources={"bw.lp": BLOCKS_VIA_AUX})
     facts = f"block(a;b;c). on(a,table,0). on(b,a,0). on(c,table,0). {goal}\n:- move(B,L,T).\n"
     assert _models(text, facts) == plans
+
+
+WALLS = """#const h=1.
+step(0..h).
+num(0..6).
+{ east(X,S) } :- val(X,S), num(X+1), not wall(X+1,S), step(S), S < h.
+val(X+1,S+1) :- east(X,S).
+val(V,S+1) :- val(V,S), not east(V,S), step(S), S < h.
+wall(X,S+1) :- wall(X,S), not east(X-2,S), step(S), S < h.
+:- goal(V), not val(V,h).
+"""
+
+
+@pytest.mark.parametrize(("keep", "plans"), [("", 1), (":- not wall(3,h).", 0)])
+def test_a_frame_exception_over_a_term_of_the_fluent_deletes_the_right_atom(
+    keep: str, plans: int
+) -> None:
+    """Found by a probe: `not east(X-2,S)` in the frame of wall(X) was read as the delete
+    `wall(_) : X = X-2` (the action's X captured): the macro deleted every wall or none.
+    east(X) deletes wall(X+2). Oracle: clingo on the written encoding, the macro alone."""
+    domain = read_domain_text(WALLS, "walls.lp")
+    (east,) = domain.actions
+    (wall,) = [e for e in east.delete if e.atom.pred == "wall"]
+    (var,) = [a.name for a in wall.atom.args if isinstance(a, Var)]
+    assert var != "X" and strs(wall.condition) == [f"X = {var}-2"]
+    comp = _compose(domain, "macro ee(X,Y) = east(X) ; east(Y).\n")
+    text = emit(domain, comp, sources={"walls.lp": WALLS})
+    facts = f"val(0,0). wall(2,0). wall(3,0). goal(2).\n{keep}\n:- east(X,S).\n"
+    assert _models(text, facts) == plans

@@ -39,7 +39,7 @@ from macrogen.parse.frames import Frame
 from macrogen.parse.reading import Reading, Rul
 from macrogen.parse.unfold import resolve
 from macrogen.timing import ACTION, Key, key
-from macrogen.walk import lit_vars
+from macrogen.walk import fresh_name, lit_vars, subst_term
 
 _MAX_NESTING = 8
 
@@ -95,10 +95,21 @@ def _direct_delete(
                 cond.append(Cmp("=", Var(p), Var(fmap[a.name])))
             else:
                 fmap[a.name] = p
-        elif not isinstance(a, Var):
-            cond.append(Cmp("=", Var(p), a))
+    # a term over the fluent's variables (`not east(X-2,S)` in the frame of wall(X)): those
+    # variables stay the delete's own, named apart from the action's (east(X) deletes the
+    # wall(W) with X = W-2, not "X = X-2")
+    taken = set(schema.params) | {v for v in fvars if v is not None}
+    names = dict(fmap)
+    for p, a in zip(schema.params, args, strict=True):
+        if isinstance(a, Var):
+            continue
+        for v in term_vars(a):
+            if v in fvars and v not in names:
+                names[v] = fresh_name(f"{v}_f", taken)
+                taken.add(names[v])
+        cond.append(Cmp("=", Var(p), subst_term(a, {v: Var(n) for v, n in names.items()})))
     atom_args = tuple(
-        Var(fmap[v]) if v is not None and v in fmap else _frame_const(frame, i)
+        Var(names[v]) if v is not None and v in names else _frame_const(frame, i)
         for i, v in enumerate(fvars)
     )
     return Effect(Atom(frame.fluent[0], atom_args), tuple(cond), frame.rule.location, Via.FRAME)
