@@ -827,3 +827,30 @@ def test_a_frame_exception_over_a_term_of_the_fluent_deletes_the_right_atom(
     text = emit(domain, comp, sources={"walls.lp": WALLS})
     facts = f"val(0,0). wall(2,0). wall(3,0). goal(2).\n{keep}\n:- east(X,S).\n"
     assert _models(text, facts) == plans
+
+
+PULSE = """#const n=4.
+time(0..n).
+{ a(X,T) } :- p(X), f(X,T), time(T), T < n.
+{ b(X,T) } :- p(X), not f(X,T), time(T), T < n.
+f(X,T+1) :- b(X,T).
+f(X,T+1) :- f(X,T), not a(X,T), time(T), T < n.
+:- time(T), #count{ a(X) : a(X,T); b(X) : b(X,T) } > 1.
+%@fluent flash/2
+flash(X,T+1) :- a(X,T).
+:- flash(X,T), b(X,T).
+"""
+
+
+def test_a_fluent_without_a_frame_rule_is_not_carried_through_a_macro() -> None:
+    """Found by a probe: `%@fluent flash/2` holds only the step after an `a`; the macro
+    `a ; a` kept step 1's flash to its end, and forbade the `b` that the base allows there.
+    Refused when an inner step adds or reads it; a last step may add it."""
+    domain = read_domain_text(PULSE, "pulse.lp")
+    with pytest.raises(
+        CompositionError, match="step 1 \\(a\\) adds flash\\(X\\), a fluent with no frame"
+    ):
+        _compose(domain, "macro aa(X,Y) = a(X) ; a(Y).\n")
+    with pytest.raises(CompositionError, match="step 2 \\(b\\) reads flash\\(Y\\)"):
+        _compose(domain, "macro xb(X,Y) = b(X) ; b(Y).\n")
+    assert _compose(domain, "macro ba(X) = b(X) ; a(X).\n")

@@ -15,7 +15,21 @@ from macrogen.cases import case_symbols
 from macrogen.compose.macro import Bound
 from macrogen.compose.terms import ground
 from macrogen.errors import CompositionError, SpecError
-from macrogen.model import POS, Atom, BodyLit, Cmp, Domain, Fn, Lit, Num, Str, Sym, Var, term_vars
+from macrogen.model import (
+    POS,
+    Atom,
+    BodyLit,
+    Cmp,
+    Domain,
+    Fn,
+    Lit,
+    Num,
+    Role,
+    Str,
+    Sym,
+    Var,
+    term_vars,
+)
 from macrogen.spec import MacroSpec
 from macrogen.walk import dedup
 
@@ -160,4 +174,41 @@ def check_consistent(spec: MacroSpec, pre: Sequence[Atom], pre_neg: Sequence[Ato
                 f"macro '{spec.name}' can never apply: it needs {p} both true and false at "
                 "its start",
                 spec.location,
+            )
+
+
+def check_frameless(spec: MacroSpec, domain: Domain, steps: Sequence[Bound]) -> None:
+    """A fluent without a frame rule (``%@fluent flash/2``: true only the step after an
+    effect) does not persist, which the composition's formulas assume of every fluent: a
+    macro whose inner steps add or read one is refused at its step, not composed wrong."""
+    framed = {s.fluent for s in domain.statements if s.role == Role.FRAME and s.fluent}
+    frameless = {f.name for f in domain.fluents if f not in framed}
+    if not frameless:
+        return
+    last = len(steps)
+    for b in steps:
+        a = b.schema
+        added = [e.atom for e in (*a.add, *a.conditional) if e.atom.pred in frameless]
+        reads = [x for x in (*a.pre, *a.pre_neg) if x.pred in frameless]
+        reads += [
+            x
+            for e in (*a.add, *a.conditional, *a.delete)
+            for c in e.condition
+            if isinstance(c, Lit) and (x := c.atom).pred in frameless
+        ]
+        reads += [
+            x
+            for c in a.constraints
+            for lit in c.body
+            if isinstance(lit, Lit) and (x := lit.atom).pred in frameless
+        ]
+        what = (f"adds {added[0]}" if added and b.index < last else "") or (
+            f"reads {reads[0]}" if reads and b.index > 1 else ""
+        )
+        if what:
+            raise CompositionError(
+                f"macro '{spec.name}': step {b.index} ({b.action.name}) {what}, a fluent "
+                "with no frame rule (true only the step after its effect): the macro's "
+                "inner states would carry it on, so the macro cannot be composed",
+                b.location,
             )

@@ -17,6 +17,7 @@ from macrogen.compose.bindings import Binder
 from macrogen.compose.checks import (
     check_cases,
     check_consistent,
+    check_frameless,
     check_static,
     check_types,
     head,
@@ -76,6 +77,7 @@ def compose(
     frame = Frame(spec.name, spec.location, head(spec, steps), steps)
     check_types(spec.name, domain, steps)
     check_cases(spec.name, steps)
+    check_frameless(spec, domain, steps)
     carry_aux_reads(domain, frame)
     stages = Stages(frame, model, Changes(model, steps))
     diseq = Disequalities()
