@@ -854,3 +854,22 @@ def test_a_fluent_without_a_frame_rule_is_not_carried_through_a_macro() -> None:
     with pytest.raises(CompositionError, match="step 2 \\(b\\) reads flash\\(Y\\)"):
         _compose(domain, "macro xb(X,Y) = b(X) ; b(Y).\n")
     assert _compose(domain, "macro ba(X) = b(X) ; a(X).\n")
+
+
+def test_an_inferred_binding_with_arithmetic_is_written_as_the_macro_language_reads_it(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: `macro ee = east ; east.` was written `%@macro ee(X) = east(X) ;
+    east(X+1).`, which `plan` and `check` then refused ("unexpected character '+'")."""
+    from macrogen.cli import main
+
+    base, spec, out = tmp_path / "walls.lp", tmp_path / "ee.macros", tmp_path / "ee.lp"
+    base.write_text(WALLS)
+    spec.write_text("macro ee = east ; east.\n")
+    inst = tmp_path / "i.lp"
+    inst.write_text("val(0,0). wall(3,0). goal(2).\n")
+    assert main(["compose", str(base), str(spec), "--out", str(out)]) == 0
+    assert "east(X+1)" in out.read_text()
+    capsys.readouterr()
+    assert main(["plan", str(out), str(inst)]) == 0
+    assert "ee(0)  =  east(0) ; east(1)" in capsys.readouterr().out

@@ -22,7 +22,19 @@ from macrogen.check import check
 from macrogen.cli import main
 from macrogen.domains import lower_bound
 from macrogen.errors import ClassificationError, CompositionError, InputError, SpecError
-from macrogen.model import Expansion, Fn, Num, Role, Step, Sym, Term, Var, term_vars
+from macrogen.model import (
+    BinOp,
+    Expansion,
+    Fn,
+    Num,
+    Role,
+    Step,
+    Sym,
+    Term,
+    Var,
+    simplify,
+    term_vars,
+)
 from macrogen.parse import load_domain, read_domain_text
 from macrogen.pipeline import compile_macros
 from macrogen.plan import load_program, plan
@@ -786,7 +798,14 @@ def test_a_constraint_over_two_states_is_refused_for_a_macro(tmp_path: Path) -> 
 _NAMES = st.sampled_from(["a", "move", "on", "f", "go_2", "t1"])
 _VARS = st.sampled_from(["X", "Y", "Z1", "A"])
 _LEAVES = st.one_of(
-    _VARS.map(Var), st.integers(-5, 50).map(Num), _NAMES.map(Sym), st.just(Var("_"))
+    _VARS.map(Var),
+    st.integers(-5, 50).map(Num),
+    _NAMES.map(Sym),
+    st.just(Var("_")),
+    # X+1, X-2: what the composer writes for an inferred binding of arithmetic
+    st.builds(
+        lambda v, op, n: BinOp(op, Var(v), Num(n)), _VARS, st.sampled_from("+-"), st.integers(1, 9)
+    ),
 )
 _TERMS = st.recursive(
     _LEAVES,
@@ -822,7 +841,7 @@ def test_a_spec_with_term_arguments_reads_back_what_it_prints(
     binding = dict(zip(params, values, strict=True))
     for s, (_, args) in zip(back, steps, strict=True):
         assert not {v for t in s.args for v in term_vars(t)} - {"_"}
-        assert list(s.args) == [subst_term(a, binding) for a in args]
+        assert list(s.args) == [simplify(subst_term(a, binding)) for a in args]
 
 
 # ---------------------------------------------------------------------------------------------

@@ -18,7 +18,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
 
 from macrogen.errors import SourceLocation, SpecError
 from macrogen.fileio import read_text
-from macrogen.model import WILD, Expansion, Fn, Num, Step, Str, Sym, Term, Var
+from macrogen.model import WILD, BinOp, Expansion, Fn, Num, Step, Str, Sym, Term, Var
 
 __all__ = ["MacroSpec", "SpecStep", "macro_directives", "parse_spec", "read_spec"]
 
@@ -151,6 +151,9 @@ class _ToSpec(Transformer[Token, Any]):
 
     def function(self, items: list[Any]) -> Term:
         return Fn(str(items[0]), tuple(items[1:]))
+
+    def shifted(self, items: list[Token]) -> Term:
+        return BinOp(str(items[1]), Var(str(items[0])), Num(int(items[2])))
 
     def tuple(self, items: list[Any]) -> Term:
         return Fn("", tuple(items))
