@@ -669,9 +669,16 @@ def test_a_constraint_over_the_actions_of_two_steps_is_refused_not_dropped() -> 
     domain = read_domain_text(text, "base.lp")
     with pytest.raises(CompositionError, match=r"base\.lp:3:1 relates the actions of several"):
         _compose(domain, "macro inc2 = inc ; inc.\n")
+    # a macro without inc: its neighbours are the base's, the constraint holds as written
+    assert _compose(domain, "macro dbl2 = dbl ; dbl.\n")
+    # but two steps apart, a macro of two steps between them would bring them nearer
+    apart = read_domain_text(text.replace("inc(T+1)", "inc(T+2)"), "base.lp")
+    with pytest.raises(CompositionError, match="relates the actions of several"):
+        _compose(apart, "macro dbl2 = dbl ; dbl.\n")
     count = text.replace(":- inc(T), inc(T+1).", ":- #count{ T : inc(T) } > 2.")
     with pytest.raises(CompositionError, match="counts the actions of every step"):
         _compose(read_domain_text(count, "base.lp"), "macro inc2 = inc ; inc.\n")
+    assert _compose(read_domain_text(count, "base.lp"), "macro dbl2 = dbl ; dbl.\n")
     # the same through what the action registers
     reg = count.replace(
         ":- #count{ T : inc(T) } > 2.", "up(T) :- inc(T).\n:- #count{ T : up(T) } > 2."

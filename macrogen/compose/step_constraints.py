@@ -54,6 +54,10 @@ def check_step_constraint(
         return  # the actions of one step: the macro is one of them
     if not times and _something_happens(s.rule, {str(a) for a in acts}, domain, frame):
         return
+    if not {a.pred for a in acts} & macro_level(domain, frame) and _adjacent(steps):
+        # none of its steps is one the constraint names, and it relates neighbouring
+        # steps only: the macro encoding's neighbours are the base's
+        return
     names = ", ".join(dict.fromkeys(str(a) for a in acts))
     raise CompositionError(
         f"macro '{frame.name}': the constraint at {s.location} relates the actions of "
@@ -61,6 +65,46 @@ def check_step_constraint(
         "encoding, so it cannot carry it",
         where,
     )
+
+
+def macro_level(domain: Domain, frame: Frame) -> set[str]:
+    """The predicates that the macro's steps make true: their actions, what they register,
+    and the auxiliaries derived from those."""
+    out = {b.action.name for b in frame.steps}
+    out |= {r.head.pred for b in frame.steps for r in b.action.registry if isinstance(r.head, Atom)}
+    changed = True
+    while changed:
+        changed = False
+        for st in domain.statements:
+            rule = st.rule
+            if st.role != Role.AUX or rule is None or not isinstance(rule.head, Atom):
+                continue
+            if rule.head.pred not in out and {r.name for r in st.reads} & out:
+                out.add(rule.head.pred)
+                changed = True
+    return out
+
+
+def _adjacent(steps: set[Term | None]) -> bool:
+    """The time terms are ``T`` and ``T+1`` (or ``T-1``): two neighbouring steps."""
+    from macrogen.model import BinOp, Num
+
+    base = {t.name for t in steps if isinstance(t, Var)}
+    if len(base) != 1:
+        return False
+    (v,) = base
+    for t in steps:
+        if isinstance(t, Var):
+            continue
+        if not (
+            isinstance(t, BinOp)
+            and t.op in "+-"
+            and t.left == Var(v)
+            and isinstance(t.right, Num)
+            and t.right.value == 1
+        ):
+            return False
+    return True
 
 
 def _read_as_global(
@@ -115,11 +159,14 @@ def check_step_count(s: Statement, domain: Domain, frame: Frame, where: SourceLo
     for b in s.rule.body:
         if not isinstance(b, Agg):
             continue
+        mine = macro_level(domain, frame)
         for a, _ in cmp_free(b):
             sig = Signature(a.pred, len(a.args))
             registered = sig in domain.auxiliaries and sig not in domain.derived
             if not a.args or (domain.action(a.pred) is None and not registered):
                 continue
+            if a.pred not in mine:
+                continue  # none of the macro's steps counts here: the count is the base's
             step = a.args[-1]
             if isinstance(step, Var) and step.name not in outside:
                 raise CompositionError(
