@@ -331,7 +331,10 @@ def _time_votes(rule: Rule, shifted: set[str], declared: dict[Key, int]) -> list
     ``time(T-1)``): a vote each for the time predicate, one per rule (``succ(V,V+1) :-
     num(V), num(V+1).`` is one sign, not two); one more for binding the step of a choice."""
     unary = list(_unary_body(rule, declared))
-    out = {p for p, var in unary if var in shifted}
+    # the shift must stand in another atom: time(T) beside f(X,T+1), not cell(X+2) alone
+    by_atom = [(a.pred, v) for a, _ in atoms_of(rule) for t in a.args if (v := _shifted_var(t))]
+    given = shifted - {v for _, v in by_atom}  # plain variables at a declared time argument
+    out = {p for p, var in unary if var in given or any(v == var and q != p for q, v in by_atom)}
     # num(V), num(V+1): both ends of a step in one domain, a successor relation over it
     # (time rules bind the step once: time(T) beside f(X,T+1))
     out -= {p for p, var in unary if sum(1 for q, w in unary if (q, w) == (p, var)) > 1}

@@ -172,3 +172,26 @@ def test_included_files_are_written_in_the_part_of_their_include(
     assert main(["plan", str(out), str(empty)]) == 0
     result = capsys.readouterr().out
     assert "optimal plan of 3 steps" in result and "tower2" in result, result
+
+
+def test_arithmetic_over_a_domain_is_not_time_in_an_incmode_program(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: `cell(X+2)` beside `at(X,t-1)` (and `cell(1..4)` facts) made cell/1
+    the time predicate of the incmode program's internal form, which was then refused as
+    read two ways. Oracle: one hop from 1 reaches 3, two moves reach 3 otherwise."""
+    from macrogen.cli import main
+
+    enc = tmp_path / "hop.lp"
+    enc.write_text(
+        "#include <incmode>.\n#program base.\ncell(1..4). at(1,0).\n"
+        "adj(L,L+1) :- cell(L), cell(L+1).\n#program step(t).\n"
+        "{ go(X,Y,t) } :- at(X,t-1), adj(X,Y).\n{ hop(X,t) } :- at(X,t-1), cell(X+2).\n"
+        "at(Y,t) :- go(X,Y,t).\nat(X+2,t) :- hop(X,t).\n"
+        ":- #count{ X,Y : go(X,Y,t); X : hop(X,t) } > 1.\n"
+        "at(X,t) :- at(X,t-1), not go(X,_,t), not hop(X,t).\n"
+        "#program check(t).\n#external query(t).\n:- not at(3,t), query(t).\n"
+    )
+    assert main(["plan", str(enc)]) == 0
+    out = capsys.readouterr().out
+    assert "optimal plan of 1 step" in out and "hop(1)" in out, out
