@@ -617,6 +617,8 @@ class Domain:
     # the program part each file of ``included`` is read in (``#program step(t).``): its
     # includer's where the #include stands, whose own text goes on in the base part
     include_parts: tuple[tuple[str, str], ...] = ()
+    # fluents declared (%@fluent) with no frame rule: true only the step after an effect
+    pulse_fluents: tuple[Signature, ...] = ()
 
     def action(self, name: str) -> ActionSchema | None:
         for a in self.actions:

@@ -24,7 +24,6 @@ from macrogen.model import (
     Fn,
     Lit,
     Num,
-    Role,
     Str,
     Sym,
     Var,
@@ -181,8 +180,7 @@ def check_frameless(spec: MacroSpec, domain: Domain, steps: Sequence[Bound]) -> 
     """A fluent without a frame rule (``%@fluent flash/2``: true only the step after an
     effect) does not persist, which the composition's formulas assume of every fluent: a
     macro whose inner steps add or read one is refused at its step, not composed wrong."""
-    framed = {s.fluent for s in domain.statements if s.role == Role.FRAME and s.fluent}
-    frameless = {f.name for f in domain.fluents if f not in framed}
+    frameless = {f.name for f in domain.pulse_fluents}
     if not frameless:
         return
     last = len(steps)

@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 from collections.abc import Collection, Sequence
+from dataclasses import replace
 
 from macrogen.asp import Parsed, check_safety, parse_program, parse_sources
 from macrogen.errors import ClassificationError
@@ -61,11 +62,14 @@ def read_domain(
     unfold_effects(rd)
     frames = find_frames(rd)
     rd.fluents = {f.fluent for f in frames} | rd.declared["fluent"]
+    pulses = rd.declared["fluent"] - {f.fluent for f in frames}
     _check_time_argument_last(rd)
     actions = [a for k in rd.tm.actions if (a := _action(rd, k, frames)) is not None]
     classify_rest(rd)
     rd.problems.raise_found()
-    return _domain(rd, actions, convention)
+    domain = _domain(rd, actions, convention)
+    # declared fluents without a frame rule: true only the step after an effect
+    return replace(domain, pulse_fluents=tuple(Signature(n, a) for n, a in sorted(pulses)))
 
 
 def _action(rd: Reading, k: Key, frames: list[Frame]) -> ActionSchema | None:
