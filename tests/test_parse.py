@@ -1623,3 +1623,15 @@ def test_constraints_of_no_single_action_are_listed(capsys: pytest.CaptureFixtur
     assert c["location"].endswith("saes.lp:86:1")
     assert main(["parse", saes]) == 0
     assert "constraints  :- time(T), #count{ X : action(T,X) } > 1." in capsys.readouterr().out
+
+
+def test_a_constraint_of_an_action_on_the_next_state_is_refused_as_such() -> None:
+    """Found by a probe: `:- g(T+1), a(X,T), not g(T).` was refused as "an effect's
+    condition", though the rule is a constraint."""
+    text = (
+        "#const n=2.\ntime(0..n).\n{ a(X,T) } :- p(X), time(T), T < n.\n"
+        "g(T+1) :- a(X,T).\ng(T+1) :- g(T), time(T), T < n.\n"
+        ":- g(T+1), a(X,T), not g(T).\n"
+    )
+    with pytest.raises(ClassificationError, match=r"a constraint of the action reads g\(T\+1\)"):
+        read_domain_text(text, "next.lp")

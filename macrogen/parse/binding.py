@@ -66,8 +66,12 @@ def condition(rd: Reading, body: Iterable[BodyLit], r: Rul) -> list[BodyLit]:
             continue
         if isinstance(b, Lit) and rd.is_timed(b.atom):
             if rd.offset(b.atom) != 0:
+                what = "a constraint of the action" if r.rule.head is None else "an effect"
                 raise ClassificationError(
-                    f"an effect's condition reads {b}: conditions read the state at T",
+                    f"{what} reads {b}, another step than the action's: an action's "
+                    "conditions read the state at its own step; say what must hold after it "
+                    "with its preconditions and effects, or in a constraint over the state "
+                    "alone",
                     r.location,
                 )
             out.append(Lit(rd.untime(b.atom), b.sign))
