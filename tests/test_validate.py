@@ -415,3 +415,14 @@ def test_a_macro_step_is_replayed_through_its_expansion_and_says_so(
     assert main(["validate", str(path), "--plan", str(plan_file)]) == 0
     out = capsys.readouterr().out
     assert "valid plan of 1 step" in out and "name and arguments are not checked" in out
+
+
+def test_an_instance_clingo_cannot_read_is_bad_input(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Found by a probe: a syntax error was listed as the instance's problem with exit 1
+    (inconsistent), where docs/cli.md promises 2 for bad input."""
+    bad = tmp_path / "syn.lp"
+    bad.write_text("hasAngle(1,0,0).\nfoo(\n")
+    assert main(["validate", str(bad)]) == 2
+    assert f"{bad}:3:1: syntax error" in capsys.readouterr().out

@@ -27,7 +27,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "place (file:line:col), and whether the goal already holds. With --plan, replay a "
         "plan (JSON, macrogen plan --json output, or clingo's printed answer) in the "
         "simulator. Exit status: 0 consistent (and the plan valid), 1 inconsistent (or the "
-        "plan fails), 2 bad input.",
+        "plan fails), 2 bad input (a syntax error too).",
     )
     p.add_argument("instance", nargs="+", help="the instance file(s)")
     p.add_argument(
@@ -76,6 +76,8 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.write("".join(render(c) for c in checks))
         if replayed is not None:
             sys.stdout.write(render_plan(replayed))
+    if any(p.unreadable for c in checks for p in c.problems):
+        return 2  # a file clingo cannot read is bad input (docs/cli.md), not inconsistent
     ok = all(c.ok for c in checks) and (replayed is None or replayed.ok)
     return 0 if ok else 1
 

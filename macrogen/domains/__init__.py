@@ -61,6 +61,8 @@ class Problem:
 
     location: SourceLocation
     message: str
+    # clingo could not read the file (a syntax error): bad input, not an inconsistency
+    unreadable: bool = False
 
     def __str__(self) -> str:
         return f"{self.location}: {self.message}"

@@ -48,7 +48,7 @@ def check_text(
         program = _Program.parse(text, file)
         atoms = program.ground()
     except InputError as err:
-        return None, [Problem(err.location or SourceLocation(file), err.message)]
+        return None, [Problem(err.location or SourceLocation(file), err.message, unreadable=True)]
     problems = list(program.problems)
     inst = read_facts(Facts(program, atoms, problems), model)
     return (None if problems else inst), problems
