@@ -427,11 +427,8 @@ def _time_vars(rule: Rule, tm: TimeModel, weak: bool = True) -> set[str]:
     values: set[str] = set()  # variables at the other arguments of time-indexed atoms
     for a, _ in atoms_of(rule):
         pos = tm.positions.get(key(a))
-        if (
-            pos is None
-            and key(a) not in tm.statics | tm.derived_statics
-            and not _fact_domain(a, tm)
-        ):
+        # a predicate of facts and statics alone (num/1 of num(0..9), adj/2) has no time
+        if pos is None and key(a) not in tm.statics and key(a) not in tm.derived_statics:
             # the time argument not known yet: any V+k may be it, unless V ranges over a
             # domain given by facts (succ(V,V+1) :- num(V), num(V+1).)
             maybe.update(
@@ -508,11 +505,6 @@ def _successor_vars(rule: Rule, tm: TimeModel) -> set[str]:
             elif (v := _shifted_var(t)) is not None:
                 shifted.add((b.atom.pred, i, v))
     return {v for (p, i, v) in shifted if (p, i, v) in plain}
-
-
-def _fact_domain(atom: Atom, tm: TimeModel) -> bool:
-    """``num(V+1)`` where ``num`` is unary and given by facts alone: a domain, not time."""
-    return len(atom.args) == 1 and atom.pred in tm.domains
 
 
 def _domain_bound(rule: Rule, tm: TimeModel) -> set[str]:

@@ -13,6 +13,7 @@ from __future__ import annotations
 from macrogen.compose.macro import Frame
 from macrogen.compose.stages import Stages
 from macrogen.compose.step_constraints import (
+    action_level,
     check_step_constraint,
     check_step_count,
     check_unread_constraint,
@@ -25,7 +26,6 @@ from macrogen.model import (
     LocalConstraint,
     Role,
     Rule,
-    Signature,
     Statement,
     Term,
     Var,
@@ -64,7 +64,7 @@ def _on_one_state(
     times: set[Term] = set()
     acts: list[Atom] = []
     for a, _ in atoms_of(s.rule):
-        if domain.action(a.pred) is not None or _action_level(a, domain):
+        if action_level(domain, a.pred, len(a.args)):
             acts.append(a)
         elif a.args and stages.model.state_atom(Atom(a.pred, a.args[:-1], a.neg)):
             times.add(a.args[-1])
@@ -84,8 +84,3 @@ def _on_one_state(
     taken = set(frame.params) | {TIME.name}
     names = {v: fresh_name(f"{v}_c", taken) for v in rule_vars(s.rule) if v != t.name}
     return subst_rule(rename_rule(s.rule, names), {t.name: TIME})
-
-
-def _action_level(a: Atom, domain: Domain) -> bool:
-    sig = Signature(a.pred, len(a.args))
-    return sig in domain.auxiliaries and sig not in domain.derived

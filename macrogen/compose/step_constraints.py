@@ -24,8 +24,10 @@ from macrogen.model import (
     ActionSchema,
     Agg,
     Atom,
+    BinOp,
     Domain,
     Lit,
+    Num,
     Role,
     Rule,
     Signature,
@@ -34,6 +36,15 @@ from macrogen.model import (
     Var,
 )
 from macrogen.walk import cmp_free, lit_vars
+
+
+def action_level(domain: Domain, name: str, arity: int) -> bool:
+    """``name/arity`` (time included) is an action or what an action registers (an
+    auxiliary at the step that is not derived from the state)."""
+    sig = Signature(name, arity)
+    return domain.action(name) is not None or (
+        sig in domain.auxiliaries and sig not in domain.derived
+    )
 
 
 def check_step_constraint(
@@ -87,8 +98,6 @@ def macro_level(domain: Domain, frame: Frame) -> set[str]:
 
 def _adjacent(steps: set[Term | None]) -> bool:
     """The time terms are ``T`` and ``T+1`` (or ``T-1``): two neighbouring steps."""
-    from macrogen.model import BinOp, Num
-
     base = {t.name for t in steps if isinstance(t, Var)}
     if len(base) != 1:
         return False
@@ -135,12 +144,7 @@ def check_unread_constraint(
     """A constraint over several time points that macrogen keeps only as written (``S =
     T+1`` with two step variables): when it reads actions or what they register, a macro
     of them may break it where the base does not, so it is refused."""
-    acts = [
-        r
-        for r in s.reads
-        if domain.action(r.name) is not None
-        or (Signature(r.name, r.arity) in domain.auxiliaries and r not in domain.derived)
-    ]
+    acts = [r for r in s.reads if action_level(domain, r.name, r.arity)]
     if acts:
         names = ", ".join(f"{r.name}/{r.arity}" for r in acts)
         raise CompositionError(
@@ -156,14 +160,12 @@ def check_step_count(s: Statement, domain: Domain, frame: Frame, where: SourceLo
     it); a count whose step variable is the aggregate's own bounds every step together."""
     assert s.rule is not None
     outside = {v for b in s.rule.body if not isinstance(b, Agg) for v in lit_vars(b)}
+    mine = macro_level(domain, frame)
     for b in s.rule.body:
         if not isinstance(b, Agg):
             continue
-        mine = macro_level(domain, frame)
         for a, _ in cmp_free(b):
-            sig = Signature(a.pred, len(a.args))
-            registered = sig in domain.auxiliaries and sig not in domain.derived
-            if not a.args or (domain.action(a.pred) is None and not registered):
+            if not a.args or not action_level(domain, a.pred, len(a.args)):
                 continue
             if a.pred not in mine:
                 continue  # none of the macro's steps counts here: the count is the base's
